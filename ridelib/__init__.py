@@ -1,0 +1,31 @@
+"""ridelib: the numeric side of the ride-quality workbook.
+
+Reproduces and extends *On experimental-analytical evaluation of passenger car ride quality
+subject to engine and road disturbances*: cylinder pressure -> slider-crank torques ->
+14-DOF driveline -> 18-DOF vehicle -> body longitudinal acceleration; road PSD -> quarter car
+-> body vertical acceleration; both judged against ISO 2631.
+
+``import ridelib`` is light: no sympy, no derivation. Submodules are imported on first use
+(``ridelib.engine``, ``ridelib.driveline`` ...).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__version__ = "0.1.0"
+
+_SUBMODULES = (
+    "engine", "lumped", "driveline", "vehicle", "road", "quarter_car", "iso2631", "iso2631_1997",
+    "spectra", "ride", "claims", "plotting", "widgets", "params", "summary", "beyond",
+)
+
+
+def __getattr__(name):
+    if name in _SUBMODULES:
+        return importlib.import_module(f"ridelib.{name}")
+    raise AttributeError(f"module 'ridelib' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_SUBMODULES))

@@ -1,0 +1,56 @@
+"""Command line: ``python -m ridelib summary [--out PATH]`` and friends."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m ridelib", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_sum = sub.add_parser("summary", help="compute headline numbers into a JSON file")
+    p_sum.add_argument("--out", default="reports/summary.json", help="output JSON path")
+    p_sum.add_argument("--section", action="append", help="only this section (repeatable)")
+    p_rep = sub.add_parser("report", help="execute every notebook and export HTML reports")
+    p_rep.add_argument("--out", default="reports", help="report folder")
+    p_rep.add_argument("--force", action="store_true", help="rebuild unchanged notebooks too")
+    p_exe = sub.add_parser("execute", help="re-execute notebooks in place (for committing)")
+    p_exe.add_argument("notebooks", nargs="*", help="notebook paths (default: all)")
+    args = parser.parse_args(argv)
+
+    try:
+        if args.command == "summary":
+            from . import summary
+
+            t0 = time.perf_counter()
+            summary.write(args.out, args.section, verbose=True)
+            print(f"wrote {args.out} in {time.perf_counter() - t0:.2f} s")
+        elif args.command == "report":
+            from . import report
+
+            report.build(args.out, force=args.force)
+        elif args.command == "execute":
+            from . import report
+
+            report.execute_in_place(args.notebooks or None)
+    except ValueError as exc:
+        print(f"ridelib {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except report_error() as exc:  # pragma: no cover - formatting only
+        print(f"ridelib {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def report_error():
+    try:
+        from .report import NotebookError
+    except ImportError:  # nbclient absent: no report errors can occur
+        return ()
+    return NotebookError
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Numeric code generated from :mod:`ridelib.symbolic`; see that package."""

@@ -1,0 +1,105 @@
+"""Parameter files under ``data/``: every value with its unit, status and source.
+
+A parameter file is TOML. Each parameter is an inline table::
+
+    bore_m = { value = 0.086, unit = "m", status = "literature", source = "..." }
+
+``status`` is one of
+
+* ``paper`` -- stated in the paper;
+* ``literature`` -- taken from a cited public source;
+* ``estimated`` -- not given anywhere we can read; ``source`` gives the reasoning;
+* ``calibrated`` -- fitted by a ridelib routine; ``source`` names the targets.
+
+Loaders turn a file into the dataclasses the model builders take, so the provenance of every
+number stays next to the number.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+
+from ._io import data_path
+
+STATUSES = ("paper", "literature", "estimated", "calibrated")
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """One documented value: ``value`` in SI ``unit``, with ``status`` and ``source``."""
+
+    name: str
+    value: object
+    unit: str
+    status: str
+    source: str
+
+
+def read_table(path, table: str | None = None) -> dict[str, Parameter]:
+    """Read the documented parameters of ``table`` (or the top level) of a TOML file.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing or malformed, or a parameter lacks ``value``, ``unit``,
+        ``status`` or ``source``, or has an unknown status.
+    """
+    path = Path(path)
+    if not path.is_absolute() and not path.exists():
+        path = data_path(str(path))
+    try:
+        with open(path, "rb") as fh:
+            doc = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ValueError(f"parameter file {path} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"parameter file {path} is not valid TOML: {exc}") from None
+    if table is not None:
+        if table not in doc:
+            raise ValueError(f"{path}: no table [{table}] (has {sorted(doc)})")
+        doc = doc[table]
+    out = {}
+    for name, entry in doc.items():
+        if not isinstance(entry, dict) or "value" not in entry:
+            continue  # metadata (title, notes) and sub-tables are not parameters
+        missing = [k for k in ("unit", "status", "source") if k not in entry]
+        if missing:
+            raise ValueError(f"{path}: parameter {name!r} lacks {missing}")
+        if entry["status"] not in STATUSES:
+            raise ValueError(
+                f"{path}: parameter {name!r} has status {entry['status']!r}; "
+                f"allowed: {list(STATUSES)}"
+            )
+        out[name] = Parameter(name, entry["value"], entry["unit"], entry["status"], entry["source"])
+    return out
+
+
+def read_meta(path) -> dict:
+    """The whole TOML document (for metadata such as titles and notes)."""
+    path = Path(path)
+    if not path.is_absolute() and not path.exists():
+        path = data_path(str(path))
+    with open(path, "rb") as fh:
+        return tomllib.load(fh)
+
+
+def build(cls, path, table: str | None = None, **overrides):
+    """Construct dataclass ``cls`` from the parameters in ``path`` (``table``).
+
+    Every field of ``cls`` without a default must be present in the file or in
+    ``overrides``; parameters in the file that ``cls`` does not know are an error, so a
+    typo in a data file cannot pass silently.
+    """
+    params = read_table(path, table)
+    fields = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(params) - fields)
+    if unknown:
+        raise ValueError(f"{path}: parameters {unknown} are not fields of {cls.__name__}")
+    values = {name: p.value for name, p in params.items()}
+    values.update(overrides)
+    try:
+        return cls(**values)
+    except TypeError as exc:
+        raise ValueError(f"{path}: cannot build {cls.__name__}: {exc}") from None

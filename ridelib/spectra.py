@@ -1,0 +1,211 @@
+"""Spectra: windowed FFTs and 1/3-octave band RMS values.
+
+Band convention (used everywhere in ridelib): base-10 third octaves (IEC 61260), exact
+centres ``fc = 10**(k/10)`` Hz with edges ``fc * 10**(+-1/20)``, i.e. ``0.891 fc`` to
+``1.122 fc`` -- the paper's Eq. (10) limits ``0.89 fc``..``1.12 fc`` are these edges rounded.
+Bands are labelled by their nominal centres 1, 1.25, 1.6, ... 80 Hz.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+from scipy import signal as _signal
+
+from . import _checks
+
+#: Nominal 1/3-octave centre labels from 1 to 80 Hz (ISO 266 preferred numbers).
+NOMINAL_CENTRES_HZ = np.array(
+    [1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, 12.5, 16, 20, 25, 31.5, 40, 50, 63, 80.0]
+)
+#: Exact base-10 centres belonging to the nominal labels.
+EXACT_CENTRES_HZ = 10.0 ** (np.arange(20) / 10.0)
+_HALF_BAND = 10.0 ** (1.0 / 20.0)
+
+
+def band_index(centres_hz) -> np.ndarray:
+    """Indices into :data:`NOMINAL_CENTRES_HZ` of the given nominal centres.
+
+    Raises
+    ------
+    ValueError
+        If a centre is not one of the nominal 1/3-octave labels between 1 and 80 Hz.
+    """
+    centres = np.atleast_1d(np.asarray(centres_hz, dtype=float))
+    idx = []
+    for c in centres:
+        hit = np.flatnonzero(np.isclose(NOMINAL_CENTRES_HZ, c, rtol=1e-6))
+        if hit.size == 0:
+            raise ValueError(
+                f"band centre {c:g} Hz is not a nominal 1/3-octave centre in 1-80 Hz; "
+                f"allowed: {NOMINAL_CENTRES_HZ.tolist()}"
+            )
+        idx.append(int(hit[0]))
+    return np.array(idx)
+
+
+def band_edges(centres_hz=NOMINAL_CENTRES_HZ) -> np.ndarray:
+    """Lower and upper edges (Hz), shape (n, 2), of the bands with these nominal centres."""
+    fc = EXACT_CENTRES_HZ[band_index(centres_hz)]
+    return np.column_stack([fc / _HALF_BAND, fc * _HALF_BAND])
+
+
+@functools.lru_cache(maxsize=8)
+def _gauss_nodes(n: int):
+    return np.polynomial.legendre.leggauss(n)
+
+
+def band_rms_from_psd_function(psd, centres_hz=NOMINAL_CENTRES_HZ, *, nodes: int = 96):
+    """RMS in each band of a one-sided PSD given as a function of frequency.
+
+    .. math:: a_{rms}(f_c) = \\sqrt{\\int_{f_l}^{f_u} S(f)\\,df}
+
+    This is the paper's Eq. (10) with the square root that makes it an RMS (the paper prints
+    the band integral, a mean square, without it).
+
+    Parameters
+    ----------
+    psd : callable
+        ``psd(freq_hz) -> S`` (units^2/Hz), vectorised over a 1-D array.
+    centres_hz : array_like
+        Nominal band centres (Hz).
+    nodes : int
+        Gauss-Legendre nodes per band, in log-frequency; 96 nodes integrate a resonance of
+        1 % damping inside a band to better than 0.1 %.
+
+    Returns
+    -------
+    numpy.ndarray
+        RMS per band (units).
+    """
+    edges = band_edges(centres_hz)
+    x, w = _gauss_nodes(nodes)
+    lo, hi = np.log(edges[:, 0])[:, None], np.log(edges[:, 1])[:, None]
+    u = 0.5 * (hi - lo) * x[None, :] + 0.5 * (hi + lo)
+    f = np.exp(u)
+    vals = np.asarray(psd(f.ravel()), dtype=float).reshape(f.shape)
+    mean_square = (0.5 * (hi - lo)[:, 0]) * np.sum(w[None, :] * vals * f, axis=1)
+    return np.sqrt(mean_square)
+
+
+@functools.lru_cache(maxsize=32)
+def _bin_band_matrix(n_bins: int, df: float, centres: tuple) -> np.ndarray:
+    edges = band_edges(np.array(centres))
+    # Bin k covers [k*df - df/2, k*df + df/2]; the PSD is constant over it.
+    lo = (np.arange(n_bins) - 0.5) * df
+    hi = lo + df
+    lo[0] = 0.0
+    overlap = np.clip(
+        np.minimum(hi[None, :], edges[:, 1:2]) - np.maximum(lo[None, :], edges[:, 0:1]), 0, None
+    )
+    return overlap
+
+
+def band_matrix(n_bins: int, df_hz: float, centres_hz=NOMINAL_CENTRES_HZ) -> np.ndarray:
+    """Matrix W (bands x bins) so that ``W @ psd`` is the mean square in each band.
+
+    Each FFT bin ``k`` stands for the interval ``[(k - 1/2) df, (k + 1/2) df]`` with a
+    constant PSD; a bin that straddles a band edge contributes the overlapping fraction. This
+    is what makes the narrow low bands (1-3 Hz hold 0-1 bins of a 2 s record) come out right.
+    The matrix is cached: it depends only on the record, not on the signal.
+    """
+    _checks.positive("df_hz", df_hz)
+    return _bin_band_matrix(int(n_bins), float(df_hz), tuple(np.asarray(centres_hz, float)))
+
+
+def window_array(name: str, n: int) -> np.ndarray:
+    """A periodic (DFT-even) window of length ``n`` by scipy name, e.g. ``"flattop"``."""
+    try:
+        return _cached_window(name, int(n))
+    except ValueError as exc:
+        raise ValueError(f"window {name!r} is not a scipy window: {exc}") from None
+
+
+@functools.lru_cache(maxsize=16)
+def _cached_window(name: str, n: int) -> np.ndarray:
+    w = _signal.get_window(name, n, fftbins=True)
+    w.setflags(write=False)
+    return w
+
+
+def windowed_fft(x, fs_hz: float, window: str = "flattop", axis: int = -1):
+    """One-sided FFT of a windowed record, scaled so ``|X|`` is the sinusoid amplitude.
+
+    Parameters
+    ----------
+    x : array_like
+        Real record(s), time along ``axis``.
+    fs_hz : float
+        Sample rate (Hz).
+    window : str
+        scipy window name; the flattop window (the paper's choice) reads periodic
+        components' amplitudes to within 0.01 dB wherever they fall between bins.
+
+    Returns
+    -------
+    freq_hz : numpy.ndarray
+        Bin frequencies, 0 .. fs/2.
+    X : numpy.ndarray
+        Complex spectrum with amplitude scaling: a sinusoid ``A cos(2 pi f t)`` shows as
+        ``|X| = A`` at its bin.
+    enbw_hz : float
+        Equivalent noise bandwidth of the window (Hz): ``|X|**2 / 2 / enbw_hz`` is a PSD.
+    """
+    _checks.positive("fs_hz", fs_hz)
+    x = np.asarray(x, dtype=float)
+    _checks.finite("x", x)
+    n = x.shape[axis]
+    if n < 8:
+        raise ValueError(f"record must have at least 8 samples, got {n}")
+    w = window_array(window, n)
+    shape = [1] * x.ndim
+    shape[axis] = n
+    X = np.fft.rfft(x * w.reshape(shape), axis=axis) * (2.0 / w.sum())
+    # The DC bin has no mirror image: halve it back.
+    sl = [slice(None)] * x.ndim
+    sl[axis] = 0
+    X[tuple(sl)] *= 0.5
+    freq = np.fft.rfftfreq(n, 1.0 / fs_hz)
+    enbw = fs_hz * np.sum(w**2) / w.sum() ** 2
+    return freq, X, enbw
+
+
+def band_rms_from_spectrum(freq_hz, X, enbw_hz: float, centres_hz=NOMINAL_CENTRES_HZ):
+    """Band RMS from an amplitude-scaled spectrum (as from :func:`windowed_fft`).
+
+    The spectrum is turned into a one-sided PSD, ``|X|^2 / (2 ENBW)``, and integrated over
+    each band with :func:`band_matrix` (Parseval over the band).
+    """
+    freq_hz = np.asarray(freq_hz, dtype=float)
+    df = freq_hz[1] - freq_hz[0]
+    psd = np.abs(np.asarray(X)) ** 2 / (2.0 * enbw_hz)
+    W = band_matrix(freq_hz.size, df, centres_hz)
+    return np.sqrt(np.tensordot(psd, W, axes=([-1], [1])))
+
+
+def find_peaks_hz(freq_hz, magnitude, *, n: int | None = None, prominence_db: float = 3.0,
+                  fmin_hz: float = 0.0, fmax_hz: float = np.inf):
+    """Frequencies of the local maxima of ``magnitude``, refined by parabolic interpolation.
+
+    Peaks are kept when their prominence exceeds ``prominence_db`` (in dB of magnitude).
+    With ``n`` only the ``n`` largest are returned. Result ascending in frequency.
+    """
+    freq_hz = np.asarray(freq_hz, float)
+    mag_db = 20 * np.log10(np.maximum(np.abs(np.asarray(magnitude, float)), 1e-300))
+    idx, props = _signal.find_peaks(mag_db, prominence=prominence_db)
+    keep = (freq_hz[idx] >= fmin_hz) & (freq_hz[idx] <= fmax_hz)
+    idx = idx[keep]
+    if n is not None and idx.size > n:
+        idx = idx[np.argsort(mag_db[idx])[::-1][:n]]
+    idx = np.sort(idx)
+    out = []
+    for i in idx:
+        if 0 < i < freq_hz.size - 1:
+            y0, y1, y2 = mag_db[i - 1 : i + 2]
+            denom = y0 - 2 * y1 + y2
+            shift = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
+            out.append(freq_hz[i] + shift * (freq_hz[i + 1] - freq_hz[i]))
+        else:
+            out.append(freq_hz[i])
+    return np.array(out)

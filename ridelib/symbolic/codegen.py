@@ -1,0 +1,107 @@
+"""Turn sympy expressions into a plain numpy module (no sympy needed to import it).
+
+A symbolic module defines ``generated()`` returning a list of :class:`Function`; this module
+renders them, with common-subexpression elimination, into ``ridelib/_generated/<name>.py``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from pathlib import Path
+
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
+GENERATED_DIR = Path(__file__).resolve().parent.parent / "_generated"
+
+
+@dataclasses.dataclass
+class Function:
+    """A numeric function to generate.
+
+    Parameters
+    ----------
+    name : str
+        Python name of the function.
+    args : list of sympy.Symbol
+        Positional arguments, in order.
+    expr : sympy.Expr or sympy.Matrix or tuple of sympy.Expr
+        What the function returns. A Matrix is returned as a nested numpy array, a tuple as
+        a tuple.
+    doc : str
+        Docstring of the generated function (units!).
+    """
+
+    name: str
+    args: list
+    expr: object
+    doc: str
+
+
+class _Printer(NumPyPrinter):
+    def __init__(self):
+        super().__init__({"fully_qualified_modules": False, "inline": True})
+
+
+def _render_function(fn: Function) -> str:
+    printer = _Printer()
+    if isinstance(fn.expr, sp.MatrixBase):
+        exprs = list(fn.expr)
+        shape = fn.expr.shape
+        kind = "matrix"
+    elif isinstance(fn.expr, tuple | list):
+        exprs = list(fn.expr)
+        kind = "tuple"
+    else:
+        exprs = [fn.expr]
+        kind = "scalar"
+    subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), optimizations="basic")
+    argnames = ", ".join(printer.doprint(a) for a in fn.args)
+    lines = [f"def {fn.name}({argnames}):", f'    """{fn.doc}"""']
+    for sym, e in subs:
+        lines.append(f"    {printer.doprint(sym)} = {printer.doprint(e)}")
+    # Broadcast constants so every entry has the shape of the inputs.
+    if fn.args:
+        zero = " + ".join(f"0 * {printer.doprint(a)}" for a in fn.args)
+    else:
+        zero = "0.0"
+    outs = [f"({printer.doprint(e)}) + ({zero})" for e in reduced]
+    if kind == "scalar":
+        lines.append(f"    return {outs[0]}")
+    elif kind == "tuple":
+        lines.append("    return (" + ", ".join(outs) + ",)")
+    else:
+        rows, cols = shape
+        body = ",\n        ".join(
+            "[" + ", ".join(outs[r * cols + c] for c in range(cols)) + "]" for r in range(rows)
+        )
+        lines.append(f"    return numpy.array([\n        {body}\n    ])")
+    return "\n".join(lines) + "\n"
+
+
+def render_module(name: str) -> str:
+    """Source text of ``ridelib/_generated/<name>.py`` from ``ridelib.symbolic.<name>``."""
+    mod = importlib.import_module(f"ridelib.symbolic.{name}")
+    header = (
+        f'"""Generated from ridelib/symbolic/{name}.py by `python -m ridelib.symbolic`.\n\n'
+        "Do not edit: change the derivation and regenerate. tests/test_generated.py checks\n"
+        'that this file matches the derivation.\n"""\n\n'
+        "import numpy\n"
+        "from numpy import *  # noqa: F403 - printed expressions use bare numpy names\n\n"
+    )
+    funcs = [_render_function(fn) for fn in mod.generated()]
+    return header + "\n\n".join(funcs)
+
+
+def write_all(names=None) -> list[Path]:
+    """Regenerate the named (default: all) generated modules; return the written paths."""
+    from ridelib._io import atomic_write_text
+    from ridelib.symbolic import GENERATED_MODULES
+
+    out = []
+    for name in names or GENERATED_MODULES:
+        path = GENERATED_DIR / f"{name}.py"
+        atomic_write_text(path, render_module(name))
+        out.append(path)
+    return out
