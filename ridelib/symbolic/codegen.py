@@ -61,12 +61,12 @@ def _render_function(fn: Function) -> str:
     lines = [f"def {fn.name}({argnames}):", f'    """{fn.doc}"""']
     for sym, e in subs:
         lines.append(f"    {printer.doprint(sym)} = {printer.doprint(e)}")
-    # Broadcast constants so every entry has the shape of the inputs.
+    # Broadcast every entry (constants too) to the common shape of the inputs.
     if fn.args:
-        zero = " + ".join(f"0 * {printer.doprint(a)}" for a in fn.args)
+        lines.append("    _z = 0.0 * (" + " + ".join(printer.doprint(a) for a in fn.args) + ")")
+        outs = [f"{printer.doprint(e)} + _z" for e in reduced]
     else:
-        zero = "0.0"
-    outs = [f"({printer.doprint(e)}) + ({zero})" for e in reduced]
+        outs = [printer.doprint(e) for e in reduced]
     if kind == "scalar":
         lines.append(f"    return {outs[0]}")
     elif kind == "tuple":

@@ -1,0 +1,469 @@
+"""Lumped-parameter linear models: elements -> M, C, K -> state space -> modes and G(iw).
+
+The equations of motion (paper Eq. 1)
+
+.. math:: \\mathbf{M}\\ddot{\\mathbf{x}} + \\mathbf{C}\\dot{\\mathbf{x}} + \\mathbf{K}\\mathbf{x}
+          = \\mathbf{R}\\,\\mathbf{u}(t)
+
+are assembled from element stamps derived by Lagrange's equation in
+:mod:`ridelib.symbolic.lumped` (generated into :mod:`ridelib._generated.lumped`); nothing here
+re-derives them. The state-space form is Eq. (5)-(6) of the paper with ``y = [x, xdot]``.
+
+Frequency responses ``G(iw) = H (iwI - A)^-1 B`` are evaluated by a modal expansion (one
+eigendecomposition of the balanced A, then one complex matrix product for all frequencies),
+guarded by the eigenvector conditioning, with a batched second-order solve
+``(K - w^2 M + iwC) X = R`` as the fallback and as the independent check.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import _checks
+from ._generated import lumped as _stamps
+
+KINDS = ("rotation", "translation")
+
+
+@dataclasses.dataclass(frozen=True)
+class Dof:
+    """A generalised coordinate with its inertia.
+
+    ``inertia`` is a mass moment of inertia (kg m^2) for a ``rotation`` (rad) or a mass (kg)
+    for a ``translation`` (m).
+    """
+
+    name: str
+    inertia: float
+    kind: str = "rotation"
+    label: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class Spring:
+    """Spring ``k`` across ``ca*q[a] + cb*q[b]`` (``b=None``: to ground).
+
+    ``k`` is in N m/rad, N/m or N (m/rad-mixed) units consistent with the combination; a
+    gear stage of ratio ``n = w_a / w_b`` is ``ca = 1/n`` (spring referred to shaft ``b``).
+    """
+
+    name: str
+    k: float
+    a: str
+    b: str | None = None
+    ca: float = 1.0
+    cb: float = -1.0
+    label: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class Damper:
+    """Viscous dashpot ``c`` across ``ca*qdot[a] + cb*qdot[b]`` (``b=None``: to ground)."""
+
+    name: str
+    c: float
+    a: str
+    b: str | None = None
+    ca: float = 1.0
+    cb: float = -1.0
+    label: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class Coupling:
+    """Non-conservative force on ``a``: ``Q_a = -gain * (k q[b] + c qdot[b])``.
+
+    This is the rolling-resistance term ``-A_r (k14 z_u + c14 zdot_u)`` of the paper's
+    Eq. (8): it has no energy function, so it makes K and C non-symmetric.
+    """
+
+    name: str
+    gain: float
+    a: str
+    b: str
+    k: float
+    c: float = 0.0
+    label: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class _Resolved:
+    """An element with its DOF names replaced by indices (what the assembly uses)."""
+
+    name: str
+    a: int
+    b: int | None
+    ca: float
+    cb: float
+    k: float = 0.0
+    c: float = 0.0
+    gain: float = 0.0
+
+
+class LumpedModel:
+    """A linear lumped-parameter model built from elements.
+
+    Parameters
+    ----------
+    dofs : sequence of Dof
+        Generalised coordinates, in the order of the state vector.
+    springs, dampers, couplings : sequences of Spring, Damper, Coupling
+        Elements referring to DOFs by name.
+    name : str
+        A label for plots and errors.
+
+    Raises
+    ------
+    ValueError
+        On a non-positive inertia, a non-finite or negative stiffness or damping, a zero
+        coefficient (e.g. a gear ratio of 0 gives ``ca = inf``), an unknown DOF name or a
+        duplicate element name.
+    """
+
+    def __init__(self, dofs, springs=(), dampers=(), couplings=(), *, name="model"):
+        self.name = name
+        self.dofs = tuple(dofs)
+        self.elements = {"springs": tuple(springs), "dampers": tuple(dampers),
+                         "couplings": tuple(couplings)}
+        if not self.dofs:
+            raise ValueError(f"{name}: a model needs at least one DOF")
+        self.index = {}
+        for i, d in enumerate(self.dofs):
+            if d.name in self.index:
+                raise ValueError(f"{name}: duplicate DOF name {d.name!r}")
+            _checks.one_of(f"{name}: DOF {d.name!r} kind", d.kind, KINDS)
+            _checks.positive(f"{name}: inertia of DOF {d.name!r}", d.inertia)
+            self.index[d.name] = i
+        seen = set(self.index)
+        for group in self.elements.values():
+            for e in group:
+                if e.name in seen:
+                    raise ValueError(f"{name}: duplicate element name {e.name!r}")
+                seen.add(e.name)
+        self.springs = tuple(self._resolve(s, k=s.k) for s in springs)
+        self.dampers = tuple(self._resolve(d, c=d.c) for d in dampers)
+        self.couplings = tuple(self._resolve(c, k=c.k, c=c.c, gain=c.gain) for c in couplings)
+
+    def _resolve(self, e, **values) -> _Resolved:
+        for key, val in values.items():
+            label = {"k": "stiffness", "c": "damping", "gain": "gain"}[key]
+            if key == "gain":
+                _checks.finite(f"{self.name}: {label} of element {e.name!r}", val)
+            else:
+                _checks.non_negative(f"{self.name}: {label} of element {e.name!r}", val)
+        ca = getattr(e, "ca", 1.0)
+        cb = getattr(e, "cb", 0.0)
+        for lbl, v in (("ca", ca), ("cb", cb)):
+            _checks.finite(f"{self.name}: coefficient {lbl} of element {e.name!r}", v)
+        if ca == 0:
+            raise ValueError(f"{self.name}: element {e.name!r} has ca = 0 (a gear ratio of 0 "
+                             "or infinity is not a connection)")
+
+        def idx(nm, role):
+            if nm is None:
+                return None
+            if nm not in self.index:
+                raise ValueError(f"{self.name}: element {e.name!r} {role} DOF {nm!r} is not "
+                                 f"a DOF of the model; DOFs: {list(self.index)}")
+            return self.index[nm]
+
+        a, b = idx(e.a, "first"), idx(e.b, "second")
+        if b is not None and b == a:
+            raise ValueError(f"{self.name}: element {e.name!r} connects DOF {e.a!r} to itself")
+        return _Resolved(e.name, a, b, float(ca), float(cb) if b is not None else 0.0, **values)
+
+    # -- assembly ---------------------------------------------------------------------------
+    @property
+    def n_dof(self) -> int:
+        return len(self.dofs)
+
+    @property
+    def dof_names(self) -> list[str]:
+        return [d.name for d in self.dofs]
+
+    def _stamp(self, elements, stamp, attr) -> np.ndarray:
+        n = self.n_dof
+        out = np.zeros((n, n))
+        for e in elements:
+            S = stamp(getattr(e, attr), e.ca, e.cb if e.b is not None else 0.0)
+            out[e.a, e.a] += S[0, 0]
+            if e.b is not None:
+                out[e.a, e.b] += S[0, 1]
+                out[e.b, e.a] += S[1, 0]
+                out[e.b, e.b] += S[1, 1]
+        return out
+
+    @functools.cached_property
+    def M(self) -> np.ndarray:
+        """Mass matrix (diagonal: each DOF carries its own inertia)."""
+        return np.diag([d.inertia for d in self.dofs])
+
+    @functools.cached_property
+    def K(self) -> np.ndarray:
+        """Stiffness matrix (symmetric unless the model has couplings)."""
+        K = self._stamp(self.springs, _stamps.spring_stamp, "k")
+        for cp in self.couplings:
+            K[cp.a, cp.b] += cp.gain * cp.k
+        return K
+
+    @functools.cached_property
+    def C(self) -> np.ndarray:
+        """Damping matrix (symmetric unless the model has couplings)."""
+        C = self._stamp(self.dampers, _stamps.dashpot_stamp, "c")
+        for cp in self.couplings:
+            C[cp.a, cp.b] += cp.gain * cp.c
+        return C
+
+    def input_matrix(self, inputs) -> np.ndarray:
+        """R (n x m): unit generalised force on each input DOF (names or 0-based indices)."""
+        idx = self.dof_indices(inputs, "inputs")
+        R = np.zeros((self.n_dof, len(idx)))
+        R[idx, np.arange(len(idx))] = 1.0
+        return R
+
+    def dof_indices(self, dofs, what="dofs") -> list[int]:
+        """0-based indices of DOFs given by name or index."""
+        if isinstance(dofs, str | int | np.integer):
+            dofs = [dofs]
+        out = []
+        for d in dofs:
+            if isinstance(d, str):
+                if d not in self.index:
+                    raise ValueError(f"{what}: {d!r} is not a DOF of {self.name}; "
+                                     f"DOFs: {list(self.index)}")
+                out.append(self.index[d])
+            else:
+                out.append(_checks.index(what, d, self.n_dof))
+        return out
+
+    def state_space(self, inputs):
+        """A (2n x 2n) and B (2n x m) of Eq. (5)-(6), states ``y = [x, xdot]``.
+
+        Notes
+        -----
+        The paper prints ``B = [0; -M^-1 R]``; with the forces on the right-hand side of
+        Eq. (1) the sign is ``+``: ``xddot = M^-1 (R u - C xdot - K x)``. We use ``+``.
+        """
+        n = self.n_dof
+        Minv = 1.0 / np.diag(self.M)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -Minv[:, None] * self.K
+        A[n:, n:] = -Minv[:, None] * self.C
+        B = np.zeros((2 * n, len(self.dof_indices(inputs, "inputs"))))
+        B[n:] = Minv[:, None] * self.input_matrix(inputs)
+        return A, B
+
+    # -- modes ------------------------------------------------------------------------------
+    @functools.cached_property
+    def _eig(self):
+        A, _ = self.state_space([0])
+        # Balancing equalises row/column norms (rotations vs translations, 1e-3 vs 1e6
+        # entries), which keeps the eigenvectors well conditioned.
+        Ab, T = sla.matrix_balance(A, permute=False, separate=True)
+        scale = T[0]
+        lam, Vb = sla.eig(Ab)
+        V = Vb * scale[:, None]
+        Vinv = sla.inv(Vb) / scale[None, :]
+        cond = np.linalg.cond(Vb)
+        return lam, V, Vinv, cond
+
+    def modes(self):
+        """Eigen-solution of A: the damped natural frequencies and damping ratios.
+
+        Returns
+        -------
+        Modes
+            ``freq_hz`` (damped natural frequencies ``Im(lambda) / 2 pi`` of the oscillatory
+            modes, ascending), ``damping_ratio``, ``undamped_hz`` (``|lambda| / 2 pi``),
+            ``shapes`` (displacement part of the eigenvectors, columns, normalised to unit
+            largest entry), and ``real_poles`` (overdamped / rigid-body eigenvalues).
+        """
+        lam, V, _, _ = self._eig
+        n = self.n_dof
+        osc = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
+        lo = lam[osc]
+        order = np.argsort(lo.imag)
+        lo = lo[order]
+        shapes = V[:n, osc][:, order]
+        shapes = shapes / shapes[np.argmax(np.abs(shapes), axis=0), np.arange(shapes.shape[1])]
+        real = np.sort(lam[np.abs(lam.imag) <= 1e-9 * max(1.0, np.abs(lam).max())].real)
+        return Modes(
+            freq_hz=lo.imag / (2 * np.pi),
+            damping_ratio=-lo.real / np.abs(lo),
+            undamped_hz=np.abs(lo) / (2 * np.pi),
+            shapes=shapes.real if np.allclose(shapes.imag, 0, atol=1e-6) else shapes,
+            real_poles=real,
+        )
+
+    def require_stable(self) -> None:
+        """Raise ``ValueError`` unless every pole has a negative real part.
+
+        A free rigid-body mode (e.g. an unrestrained vehicle body) has a pole at 0 where
+        ``G(iw)`` is infinite at ``w = 0`` and a steady forced response does not exist.
+        """
+        lam = self._eig[0]
+        worst = lam.real.max()
+        if worst >= -1e-9 * max(1.0, np.abs(lam).max()):
+            raise ValueError(
+                f"{self.name} is not asymptotically stable (a pole has real part {worst:.3g}; "
+                "a free rigid-body mode or an undamped mode): a steady frequency response "
+                "needs every DOF restrained and damped"
+            )
+
+    # -- frequency response -----------------------------------------------------------------
+    def frf(self, inputs, outputs=None) -> FrequencyResponse:
+        """The transfer-function matrix ``G(iw)`` from ``inputs`` to ``outputs``.
+
+        Parameters
+        ----------
+        inputs : sequence of str or int
+            Input DOFs (a unit torque or force on each).
+        outputs : sequence of int, optional
+            0-based *state* indices (``0..n-1`` displacements, ``n..2n-1`` velocities) --
+            the paper's "state 14" is index 13, "state 28" index 27. Default: all states.
+        """
+        return FrequencyResponse(self, inputs, outputs)
+
+    # -- derived models ---------------------------------------------------------------------
+    def replace(self, **values) -> LumpedModel:
+        """A copy with element values replaced: ``replace(k6=1500.0, J6=0.12)``.
+
+        Keys are element or DOF names; a DOF gets a new inertia, a spring a new ``k``,
+        a damper a new ``c``, a coupling a new ``gain``.
+        """
+        values = dict(values)
+        dofs = [dataclasses.replace(d, inertia=values.pop(d.name)) if d.name in values else d
+                for d in self.dofs]
+        field = {"springs": "k", "dampers": "c", "couplings": "gain"}
+        groups = {}
+        for g, elems in self.elements.items():
+            groups[g] = [dataclasses.replace(e, **{field[g]: values.pop(e.name)})
+                         if e.name in values else e for e in elems]
+        if values:
+            raise ValueError(f"{self.name}: no DOF or element named {sorted(values)}")
+        return LumpedModel(dofs, **groups, name=self.name)
+
+    def values(self) -> dict[str, float]:
+        """Every parameter value by element/DOF name (inertia, k, c or gain)."""
+        out = {d.name: d.inertia for d in self.dofs}
+        out.update({s.name: s.k for s in self.elements["springs"]})
+        out.update({d.name: d.c for d in self.elements["dampers"]})
+        out.update({c.name: c.gain for c in self.elements["couplings"]})
+        return out
+
+    def static_response(self, forces) -> np.ndarray:
+        """Static displacements ``K^-1 F`` under constant generalised forces ``F`` (n,)."""
+        F = np.asarray(forces, dtype=float)
+        if F.shape != (self.n_dof,):
+            raise ValueError(f"forces must have shape ({self.n_dof},), got {F.shape}")
+        return np.linalg.solve(self.K, F)
+
+    def __repr__(self):
+        e = self.elements
+        return (f"LumpedModel({self.name!r}: {self.n_dof} DOFs, {len(e['springs'])} springs, "
+                f"{len(e['dampers'])} dampers, {len(e['couplings'])} couplings)")
+
+
+@dataclasses.dataclass(frozen=True)
+class Modes:
+    """Result of :meth:`LumpedModel.modes`."""
+
+    freq_hz: np.ndarray
+    damping_ratio: np.ndarray
+    undamped_hz: np.ndarray
+    shapes: np.ndarray
+    real_poles: np.ndarray
+
+
+class FrequencyResponse:
+    """Evaluator of ``G(iw)`` for fixed inputs and outputs (see :meth:`LumpedModel.frf`).
+
+    The slider-independent work (eigendecomposition, residue matrix) is done once here;
+    each call costs one complex ``(N x 2n) @ (2n x p*m)`` product.
+
+    Attributes
+    ----------
+    route : str
+        ``"modal"`` or ``"direct"`` (second-order solve), chosen by the conditioning guard.
+    """
+
+    #: Eigenvector condition number above which the modal route is not trusted.
+    MAX_CONDITION = 1e6
+    #: Frequencies per chunk (bounds the temporary memory).
+    CHUNK = 8192
+
+    def __init__(self, model: LumpedModel, inputs, outputs=None, route: str = "auto"):
+        self.model = model
+        n = model.n_dof
+        self.inputs = model.dof_indices(inputs, "inputs")
+        if outputs is None:
+            outputs = list(range(2 * n))
+        self.outputs = [_checks.index("outputs (state index)", o, 2 * n) for o in outputs]
+        _checks.one_of("route", route, ("auto", "modal", "direct"))
+        model.require_stable()
+        lam, V, Vinv, cond = model._eig
+        self.condition = cond
+        if route == "auto":
+            route = "modal" if cond < self.MAX_CONDITION else "direct"
+        self.route = route
+        _, B = model.state_space(self.inputs)
+        self._lam = lam
+        if route == "modal":
+            HV = V[self.outputs, :]          # (p, 2n)
+            WB = Vinv @ B                    # (2n, m)
+            # P[k, o*m + i] = HV[o, k] * WB[k, i]: residues of every (output, input) pair.
+            self._P = (HV.T[:, :, None] * WB[:, None, :]).reshape(lam.size, -1)
+        self.shape = (len(self.outputs), len(self.inputs))
+
+    def __call__(self, freq_hz, out: np.ndarray | None = None) -> np.ndarray:
+        """G at ``freq_hz`` (Hz, >= 0); shape ``(N, outputs, inputs)``, complex.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies (Hz); any order, non-negative.
+        out : numpy.ndarray, optional
+            Preallocated complex128 array of shape ``(N, outputs, inputs)`` to fill.
+        """
+        f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+        _checks.non_negative("freq_hz", f)
+        N = f.size
+        p, m = self.shape
+        if out is None:
+            out = np.empty((N, p, m), dtype=complex)
+        elif out.shape != (N, p, m) or out.dtype != np.complex128:
+            raise ValueError(f"out must be complex128 of shape {(N, p, m)}, got "
+                             f"{out.dtype} {out.shape}")
+        flat = out.reshape(N, p * m)
+        for s in range(0, N, self.CHUNK):
+            sl = slice(s, min(N, s + self.CHUNK))
+            if self.route == "modal":
+                Rk = 1.0 / (2j * np.pi * f[sl, None] - self._lam[None, :])
+                np.matmul(Rk, self._P, out=flat[sl])
+            else:
+                flat[sl] = direct_response(self.model, f[sl], self.inputs,
+                                           self.outputs).reshape(-1, p * m)
+        return out
+
+
+def direct_response(model: LumpedModel, freq_hz, inputs, outputs) -> np.ndarray:
+    """G by the second-order solve ``(K - w^2 M + iwC) X = R`` at each frequency (batched).
+
+    Displacement outputs are ``X``, velocity outputs ``iw X``. Independent of the
+    eigen-solution: used as the modal route's fallback and as its check.
+    """
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    n = model.n_dof
+    inputs = model.dof_indices(inputs, "inputs")
+    R = model.input_matrix(inputs)
+    w = 2 * np.pi * f
+    Z = (model.K[None] - (w**2)[:, None, None] * model.M[None]
+         + 1j * w[:, None, None] * model.C[None])
+    X = np.linalg.solve(Z, np.broadcast_to(R, (f.size, *R.shape)))
+    Y = np.concatenate([X, 1j * w[:, None, None] * X], axis=1)
+    return Y[:, list(outputs), :]
