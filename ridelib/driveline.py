@@ -2,10 +2,13 @@
 
 ::
 
-     J1    J2    J3    J4    J5     J6     J7    J8  |gear|  J9   J10   J11 |final|  J12   J13   J14
-    pulley cyl1  cyl2  cyl3  cyl4  flywh. clutch in  | i_g |  out  prop  pin | i_f |  diff  rims  treads
-     o--k1--o--k2--o--k3--o--k4--o--k5--o--k6--o--k7--o--k8--o--k9--o--k10--o--k11--o--k12--o--k13--o--k14--|| ground
-        c1     c2    c3     c4     c5     c6    c7     c8     c9     c10     c11     c12     c13    c14
+     J1     J2    J3    J4    J5    J6      J7     J8   [i_g]   J9    J10
+    pulley  cyl1  cyl2  cyl3  cyl4  flywh.  clutch input       output prop.
+     o--k1--o--k2--o--k3--o--k4--o--k5--o--k6--o--k7--o--k8--o--k9--o--k10--+
+                                                                            |
+      ground ||--k14--o--k13--o--k12--o--k11--o-----------------------------+
+                      J14     J13     J12  [i_f]  J11
+                      treads  rims    diff.       pinion
 
 Every spring ``k_i`` has a dashpot ``c_i`` across it (dashpots across springs, not modal
 damping: modal damping would couple J2 to distant DOFs). The gear stage (``k8``) and the final

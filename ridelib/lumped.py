@@ -458,7 +458,6 @@ def direct_response(model: LumpedModel, freq_hz, inputs, outputs) -> np.ndarray:
     eigen-solution: used as the modal route's fallback and as its check.
     """
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
-    n = model.n_dof
     inputs = model.dof_indices(inputs, "inputs")
     R = model.input_matrix(inputs)
     w = 2 * np.pi * f
