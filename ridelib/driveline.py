@@ -30,7 +30,7 @@ import tomllib
 import numpy as np
 from scipy import optimize
 
-from . import _checks, params, spectra, summary
+from . import _checks, calibration, params, spectra, summary
 from ._io import atomic_write_text, data_path
 from .lumped import Damper, Dof, LumpedModel, Spring
 
@@ -213,96 +213,30 @@ CALIBRATION_BOUNDS = {
 }
 
 
-@dataclasses.dataclass(frozen=True)
-class CalibrationResult:
-    """Outcome of :func:`calibrate`."""
-
-    params: DrivelineParams
-    targets_hz: np.ndarray
-    achieved_hz: np.ndarray
-    relative_error: np.ndarray
-    free: tuple
-    bounds: dict
-    start: DrivelineParams
-    message: str
-
-
-def _mode_frequencies(p: DrivelineParams, n: int) -> np.ndarray:
-    return build_model(p).modes().freq_hz[:n]
-
-
 def calibrate(start: DrivelineParams | None = None, targets_hz=PAPER_FRF_PEAKS_HZ,
-              bounds: dict | None = None, *, peak_iterations: int = 4) -> CalibrationResult:
+              bounds: dict | None = None) -> calibration.FitResult:
     """Fit the driveline so its |G(J2 -> wheel)| peaks sit at ``targets_hz``.
 
-    Bounded least squares (scipy ``least_squares``, trust-region reflective) on the
-    logarithms of the free parameters, residuals ``log(f_i / target_i)`` of the lowest
-    ``len(targets)`` damped natural frequencies, plus a weak pull (weight 0.02) of each
-    log-parameter towards its estimated start value so that the under-determined fit
-    (16 parameters, 5 targets) stays close to the typical values. Because the paper reads
-    its values off the frequency function, an outer loop then shifts the eigenvalue targets
-    by the measured offset between each |G| peak and its damped natural frequency (up to
-    1 % at 138.5 Hz) until the |G| peaks themselves match.
+    :func:`ridelib.calibration.fit_peaks` on the parameters of :data:`CALIBRATION_BOUNDS`
+    (16 parameters for 5 targets: the weak prior towards the estimated values picks the
+    solution), matching the lowest damped natural frequencies in order. The paper reads its
+    values off the frequency function, so the |G| peaks (not the eigenvalues, which differ
+    by up to 2 % here) are what end on target.
 
-    Parameters
-    ----------
-    start : DrivelineParams, optional
-        Starting point (default: the estimated set).
-    targets_hz : sequence of float
-        Target peak frequencies, ascending (default: the paper's five).
-    bounds : dict, optional
-        ``{name: (lo, hi)}`` of the free parameters (default :data:`CALIBRATION_BOUNDS`).
+    Returns
+    -------
+    ridelib.calibration.FitResult
+        ``values`` holds every driveline parameter; ``DrivelineParams(**values)`` rebuilds it.
     """
     start = load_params("estimated") if start is None else start
-    bounds = dict(CALIBRATION_BOUNDS if bounds is None else bounds)
-    targets = np.asarray(targets_hz, dtype=float)
-    _checks.positive("targets_hz", targets)
-    if np.any(np.diff(targets) <= 0):
-        raise ValueError(f"targets_hz must be strictly ascending, got {targets.tolist()}")
-    names = tuple(bounds)
-    for nm in names:
-        if not hasattr(start, nm):
-            raise ValueError(f"bounds: {nm!r} is not a driveline parameter")
-    x0 = np.log([min(max(getattr(start, nm), bounds[nm][0]), bounds[nm][1]) for nm in names])
-    xs = x0.copy()
-    lo = np.log([bounds[nm][0] for nm in names])
-    hi = np.log([bounds[nm][1] for nm in names])
-    eig_targets = targets.copy()
-    m = targets.size
-
-    def params_of(x):
-        return start.replace(**{nm: float(np.exp(v)) for nm, v in zip(names, x, strict=True)})
-
-    def residuals(x):
-        f = _mode_frequencies(params_of(x), m)
-        if f.size < m:
-            return np.full(m + x.size, 10.0)
-        return np.concatenate([np.log(f / eig_targets), 0.02 * (x - xs)])
-
-    x = x0
-    for _ in range(peak_iterations):
-        sol = optimize.least_squares(residuals, x, bounds=(lo, hi), x_scale=1.0,
-                                     xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=400)
-        x = sol.x
-        p = params_of(x)
-        peaks = _match_peaks(frf_peaks_hz(build_model(p)), targets)
-        eigs = _mode_frequencies(p, m)
-        # Shift the eigenvalue targets by the peak/eigenvalue offset of the current fit.
-        eig_targets = targets * eigs / peaks
-    p = params_of(x)
-    achieved = _match_peaks(frf_peaks_hz(build_model(p)), targets)
-    return CalibrationResult(p, targets, achieved, achieved / targets - 1, names, bounds, start,
-                             sol.message)
+    return calibration.fit_peaks(
+        lambda v: build_model(DrivelineParams(**v)), dataclasses.asdict(start),
+        dict(CALIBRATION_BOUNDS if bounds is None else bounds), targets_hz,
+        peaks=frf_peaks_hz, match="lowest",
+    )
 
 
-def _match_peaks(peaks: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """For each target the nearest found peak (NaN when there are no peaks)."""
-    if peaks.size == 0:
-        return np.full(targets.shape, np.nan)
-    return np.array([peaks[np.argmin(np.abs(np.log(peaks / t)))] for t in targets])
-
-
-def write_calibrated(result: CalibrationResult, path) -> None:
+def write_calibrated(result: calibration.FitResult, path) -> None:
     """Write a calibrated parameter file (TOML) with targets and residuals.
 
     Refuses to overwrite an existing file under ``data/`` (delete it by hand to
@@ -327,7 +261,7 @@ def write_calibrated(result: CalibrationResult, path) -> None:
         "[params]",
     ]
     for f in dataclasses.fields(DrivelineParams):
-        v = getattr(result.params, f.name)
+        v = result.values[f.name]
         src = start_doc[f.name]
         if f.name in result.free:
             lo, hi = result.bounds[f.name]
@@ -366,7 +300,8 @@ class ForcedResponse:
 
 
 def forced_response(model: LumpedModel, rpm: float, outputs, *, input_dofs=INPUT_DOFS,
-                    fmax_hz: float = 200.0, window: str = "flattop") -> ForcedResponse:
+                    fmin_hz: float = 0.0, fmax_hz: float = 200.0,
+                    window: str = "flattop") -> ForcedResponse:
     """Eq. (7): windowed FFT of the four fluctuating torques times ``G(iw)``.
 
     Parameters
@@ -379,8 +314,9 @@ def forced_response(model: LumpedModel, rpm: float, outputs, *, input_dofs=INPUT
         State indices (0-based) to return.
     input_dofs : sequence of int
         The DOFs the four cylinder torques act on.
-    fmax_hz : float
-        Highest frequency kept.
+    fmin_hz, fmax_hz : float
+        Frequency range kept (``fmin_hz > 0`` for a model with a free rigid-body mode,
+        which is then allowed).
     window : str
         scipy window for the FFT of the input (the paper uses flattop).
     """
@@ -388,15 +324,17 @@ def forced_response(model: LumpedModel, rpm: float, outputs, *, input_dofs=INPUT
 
     exc = engine.excitation(rpm)
     freq, U, enbw = spectra.windowed_fft(exc.torque_nm, exc.fs_hz, window)
-    keep = freq <= fmax_hz
+    keep = (freq >= fmin_hz) & (freq <= fmax_hz)
     freq, U = freq[keep], U[:, keep]
-    G = _cached_frf(model, tuple(input_dofs), tuple(outputs))(freq)   # (N, p, 4)
+    G = _cached_frf(model, tuple(input_dofs), tuple(outputs), fmin_hz > 0)(freq)  # (N, p, 4)
     Z = np.einsum("fpi,if->pf", G, U)
     return ForcedResponse(float(rpm), freq, Z, enbw, tuple(outputs))
 
 
 @functools.lru_cache(maxsize=16)
-def _cached_frf(model, inputs, outputs):
+def _cached_frf(model, inputs, outputs, allow_rigid_body):
+    if allow_rigid_body:
+        return model.frf_rigid(list(inputs), list(outputs))
     return model.frf(list(inputs), list(outputs))
 
 

@@ -300,19 +300,32 @@ class LumpedModel:
             real_poles=real,
         )
 
-    def require_stable(self) -> None:
+    def _pole_tolerance(self) -> float:
+        return 1e-9 * max(1.0, np.abs(self._eig[0]).max())
+
+    def rigid_body_poles(self) -> int:
+        """Number of poles at 0 (free rigid-body motion, e.g. an unrestrained body)."""
+        return int(np.sum(np.abs(self._eig[0]) < self._pole_tolerance()))
+
+    def require_stable(self, allow_rigid_body: bool = False) -> None:
         """Raise ``ValueError`` unless every pole has a negative real part.
 
-        A free rigid-body mode (e.g. an unrestrained vehicle body) has a pole at 0 where
-        ``G(iw)`` is infinite at ``w = 0`` and a steady forced response does not exist.
+        A free rigid-body mode has a pole at 0 where ``G`` is infinite at 0 Hz: a steady
+        response exists only at f > 0. With ``allow_rigid_body`` such poles are accepted
+        (the frequency response then refuses f = 0); growing or undamped oscillatory
+        poles never are.
         """
         lam = self._eig[0]
-        worst = lam.real.max()
-        if worst >= -1e-9 * max(1.0, np.abs(lam).max()):
+        tol = self._pole_tolerance()
+        bad = lam.real >= -tol
+        if allow_rigid_body:
+            bad &= np.abs(lam) >= tol
+        if np.any(bad):
+            worst = lam[bad][np.argmax(lam[bad].real)]
             raise ValueError(
-                f"{self.name} is not asymptotically stable (a pole has real part {worst:.3g}; "
-                "a free rigid-body mode or an undamped mode): a steady frequency response "
-                "needs every DOF restrained and damped"
+                f"{self.name} is not asymptotically stable: pole {worst:.4g} has real part "
+                ">= 0 (a free rigid-body mode or an undamped mode); a steady frequency "
+                "response needs every DOF restrained and damped"
             )
 
     # -- frequency response -----------------------------------------------------------------
@@ -328,6 +341,10 @@ class LumpedModel:
             the paper's "state 14" is index 13, "state 28" index 27. Default: all states.
         """
         return FrequencyResponse(self, inputs, outputs)
+
+    def frf_rigid(self, inputs, outputs=None) -> FrequencyResponse:
+        """As :meth:`frf`, for a model with a free rigid-body mode (evaluated at f > 0 only)."""
+        return FrequencyResponse(self, inputs, outputs, allow_rigid_body=True)
 
     # -- derived models ---------------------------------------------------------------------
     def replace(self, **values) -> LumpedModel:
@@ -397,7 +414,8 @@ class FrequencyResponse:
     #: Frequencies per chunk (bounds the temporary memory).
     CHUNK = 8192
 
-    def __init__(self, model: LumpedModel, inputs, outputs=None, route: str = "auto"):
+    def __init__(self, model: LumpedModel, inputs, outputs=None, route: str = "auto",
+                 allow_rigid_body: bool = False):
         self.model = model
         n = model.n_dof
         self.inputs = model.dof_indices(inputs, "inputs")
@@ -405,7 +423,8 @@ class FrequencyResponse:
             outputs = list(range(2 * n))
         self.outputs = [_checks.index("outputs (state index)", o, 2 * n) for o in outputs]
         _checks.one_of("route", route, ("auto", "modal", "direct"))
-        model.require_stable()
+        model.require_stable(allow_rigid_body)
+        self.rigid = model.rigid_body_poles() > 0
         lam, V, Vinv, cond = model._eig
         self.condition = cond
         if route == "auto":
@@ -432,6 +451,9 @@ class FrequencyResponse:
         """
         f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
         _checks.non_negative("freq_hz", f)
+        if self.rigid and np.any(f == 0):
+            raise ValueError(f"{self.model.name} has a free rigid-body mode: G is infinite at "
+                             "freq_hz = 0; evaluate at f > 0 only")
         N = f.size
         p, m = self.shape
         if out is None:

@@ -1,0 +1,221 @@
+"""The 18-DOF vehicle of the paper's Fig. 5: driveline + tyre + suspension + body.
+
+::
+
+     14-DOF driveline (ridelib.driveline), J1 ... J13 --k13-- J14 (tyre treads)
+                                                              |
+                                            k14, c14 across (theta14 - x_u / R)   [F_l, Eq. 8]
+                                                              |
+        body x_b  o--k_x, c_x (fore-aft bushes)--o x_u  unsprung, fore-aft
+        (m_b)     |                                 |
+        drag c_d  |                           A_r (k_tz z_u + c_tz zdot_u)   [rolling resistance]
+                  |                                 |
+        body z_b  o--k_s, c_s (springs, dampers)--o z_u  unsprung, vertical --k_tz, c_tz-- ground
+
+DOFs (0-based): 0-13 the driveline J1..J14 (rad); 14 ``xu`` unsprung fore-aft (m);
+15 ``zu`` unsprung vertical (m); 16 ``xb`` body fore-aft (m); 17 ``zb`` body vertical (m).
+
+The tyre's tread-to-ground spring of the 14-DOF model (``k14``) now acts across the tread
+rotation relative to rolling, ``theta14 - x_u / R``: its force on the axle is the
+longitudinal tyre force of Eq. (8), ``F_l = (k14 (theta14 - x_u/R) + c14 (...)') / R``
+(``k14`` is a torsional stiffness, so it is divided by ``R`` to give a force -- the unit check
+the paper's ``R (k13 theta_t + c13 thetadot_t)`` needs). The rolling resistance
+``-A_r (k_tz z_u + c_tz zdot_u)`` acts on the axle fore-aft and has no energy function (a
+:class:`~ridelib.lumped.Coupling`): K and C are not symmetric. With engine input only, the
+vertical DOFs stay at rest (the coupling is one-way, vertical -> fore-aft). The body is free
+fore-aft; linearised aerodynamic drag ``c_d`` is its only restraint, so the model has a
+rigid-body pole at 0 and responses are evaluated at f > 0 only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from . import _checks, calibration, driveline, params, spectra, summary
+from ._io import data_path
+from .lumped import Coupling, Damper, Dof, LumpedModel, Spring
+
+N_DOF = 18
+XU, ZU, XB, ZB = 14, 15, 16, 17
+BODY_DOF = XB
+INPUT_DOFS = driveline.INPUT_DOFS
+#: The system modes the paper sees in the body-velocity spectrum (Section 3), Hz.
+PAPER_MODES_HZ = (9.25, 109.85)
+#: The engine-order lines the paper marks in Fig. 6 at 3000 rpm, Hz.
+PAPER_EXCITATION_PEAKS_HZ = (24.9, 49.8, 74.7, 99.6)
+VEHICLE_FILE = "vehicle.toml"
+DOF_LABELS = ("axle fore-aft x_u", "axle vertical z_u", "body fore-aft x_b",
+              "body vertical z_b")
+
+
+@dataclasses.dataclass(frozen=True)
+class VehicleParams:
+    """Tyre, suspension and body parameters of the 18-DOF model (SI; sources in data/).
+
+    ``tyre_radius`` (m); ``unsprung_mass``, ``body_mass``, ``body_vertical_mass`` (kg);
+    ``bush_stiffness`` (N/m) and ``bush_damping`` (N s/m), fore-aft axle-body;
+    ``tyre_vertical_stiffness``/``_damping`` (k14, c14 of Eq. 8); ``suspension_stiffness``
+    and ``_damping`` (vertical); ``rolling_resistance`` (A_r, 1); ``drag_damping`` (N s/m).
+    """
+
+    tyre_radius: float
+    unsprung_mass: float
+    body_mass: float
+    body_vertical_mass: float
+    bush_stiffness: float
+    bush_damping: float
+    tyre_vertical_stiffness: float
+    tyre_vertical_damping: float
+    suspension_stiffness: float
+    suspension_damping: float
+    rolling_resistance: float
+    drag_damping: float
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            check = _checks.positive if "mass" in f.name or f.name == "tyre_radius" else \
+                _checks.non_negative
+            check(f"VehicleParams.{f.name}", getattr(self, f.name))
+
+
+def load_params(calibrated: bool = True) -> VehicleParams:
+    """The shipped tyre/suspension/body parameters (``data/vehicle.toml``).
+
+    With ``calibrated`` the ``[calibrated]`` table (fitted by :func:`calibrate`) overrides
+    the estimated ``[params]``.
+    """
+    path = data_path(VEHICLE_FILE)
+    over = ({k: p.value for k, p in params.read_table(path, "calibrated").items()}
+            if calibrated else {})
+    return params.build(VehicleParams, path, "params", **over)
+
+
+def build_model(vp: VehicleParams | None = None,
+                dp: driveline.DrivelineParams | None = None) -> LumpedModel:
+    """The 18-DOF :class:`~ridelib.lumped.LumpedModel` (see the module sketch).
+
+    It is the 14-DOF driveline's element list with the tyre's ground end moved to the axle
+    and the tyre-suspension-body elements added: the same builder, no second model.
+    """
+    vp = load_params() if vp is None else vp
+    base = driveline.build_model(driveline.load_params() if dp is None else dp)
+    R = vp.tyre_radius
+    dofs = list(base.dofs) + [
+        Dof("xu", vp.unsprung_mass, "translation", DOF_LABELS[0]),
+        Dof("zu", vp.unsprung_mass, "translation", DOF_LABELS[1]),
+        Dof("xb", vp.body_mass, "translation", DOF_LABELS[2]),
+        Dof("zb", vp.body_vertical_mass, "translation", DOF_LABELS[3]),
+    ]
+    rolling = {"k14": "tyre tread to axle (slip)", "c14": "tyre tread to axle (slip)"}
+    springs = [dataclasses.replace(s, b="xu", cb=-1.0 / R, label=rolling["k14"])
+               if s.name == "k14" else s for s in base.elements["springs"]]
+    dampers = [dataclasses.replace(d, b="xu", cb=-1.0 / R, label=rolling["c14"])
+               if d.name == "c14" else d for d in base.elements["dampers"]]
+    springs += [
+        Spring("kx", vp.bush_stiffness, "xu", "xb", label="fore-aft bushes"),
+        Spring("ks", vp.suspension_stiffness, "zu", "zb", label="suspension springs"),
+        Spring("ktz", vp.tyre_vertical_stiffness, "zu", None, label="tyre vertical"),
+    ]
+    dampers += [
+        Damper("cx", vp.bush_damping, "xu", "xb", label="fore-aft bushes"),
+        Damper("cs", vp.suspension_damping, "zu", "zb", label="suspension dampers"),
+        Damper("ctz", vp.tyre_vertical_damping, "zu", None, label="tyre vertical"),
+        Damper("cd", vp.drag_damping, "xb", None, label="aerodynamic drag"),
+    ]
+    couplings = [Coupling("Ar", vp.rolling_resistance, "xu", "zu",
+                          vp.tyre_vertical_stiffness, vp.tyre_vertical_damping,
+                          label="rolling resistance")]
+    return LumpedModel(dofs, springs, dampers, couplings, name="18-DOF vehicle")
+
+
+@functools.lru_cache(maxsize=2)
+def default_model() -> LumpedModel:
+    """The vehicle built from the shipped parameter sets (cached)."""
+    return build_model()
+
+
+# -- body-velocity transfer function and its peaks ------------------------------------------
+def frf_j2_to_body(model: LumpedModel, freq_hz) -> np.ndarray:
+    """G from a unit torque at J2 to body fore-aft velocity, (m/s)/(N m), complex (N,)."""
+    return model.frf_rigid([1], [model.n_dof + BODY_DOF])(freq_hz)[:, 0, 0]
+
+
+def body_velocity_peaks_hz(model: LumpedModel, fmin_hz: float = 2.0,
+                           fmax_hz: float = 200.0) -> np.ndarray:
+    """Peaks of |G(J2 -> body velocity)| between ``fmin_hz`` and ``fmax_hz``.
+
+    These are the system modes that can show in the body-velocity spectrum of Fig. 6.
+    """
+    f = np.linspace(fmin_hz, fmax_hz, 20000)
+    return spectra.find_peaks_hz(f, np.abs(frf_j2_to_body(model, f)), prominence_db=1.0)
+
+
+#: Vehicle parameters the calibration may change, with plausible bounds.
+CALIBRATION_BOUNDS = {"bush_stiffness": (1.5e5, 8e5), "unsprung_mass": (60.0, 130.0)}
+
+
+def calibrate(vp: VehicleParams | None = None, targets_hz=PAPER_MODES_HZ,
+              bounds: dict | None = None) -> calibration.FitResult:
+    """Fit the fore-aft suspension so the body-velocity peaks sit at ``targets_hz``.
+
+    The same :func:`ridelib.calibration.fit_peaks` as the driveline; eigenvalues are
+    matched to the nearest target (the 9.25 Hz mode is the 12.54 Hz wheel mode pulled down
+    by the bush compliance, 109.85 Hz the wheel-end mode).
+    """
+    vp = load_params(calibrated=False) if vp is None else vp
+    return calibration.fit_peaks(
+        lambda v: build_model(VehicleParams(**v)), dataclasses.asdict(vp),
+        dict(CALIBRATION_BOUNDS if bounds is None else bounds), targets_hz,
+        peaks=body_velocity_peaks_hz, match="nearest",
+    )
+
+
+# -- forced response and longitudinal ride --------------------------------------------------
+def body_response(rpm: float, model: LumpedModel | None = None):
+    """Body fore-aft velocity spectrum under the engine torques at ``rpm`` (Eq. 7).
+
+    Returns a :class:`ridelib.driveline.ForcedResponse` with one output (body velocity,
+    m/s, amplitude-scaled); the 0 Hz bin is dropped (rigid-body pole).
+    """
+    model = default_model() if model is None else model
+    return driveline.forced_response(model, rpm, [model.n_dof + BODY_DOF], fmin_hz=0.1)
+
+
+@functools.lru_cache(maxsize=64)
+def _longitudinal_band_rms(rpm: float) -> np.ndarray:
+    r = body_response(rpm)
+    accel = 2j * np.pi * r.freq_hz * r.Z[0]     # a = i w V
+    return spectra.band_rms_from_spectrum(r.freq_hz, accel, r.enbw_hz)
+
+
+def longitudinal_band_rms(rpm: float) -> np.ndarray:
+    """Body fore-aft RMS acceleration (m/s^2) per 1/3-octave band 1-80 Hz at ``rpm``.
+
+    From the response spectrum: ``a = i w V``, then Parseval over each band
+    (:func:`ridelib.spectra.band_rms_from_spectrum`). One value per
+    :data:`ridelib.spectra.NOMINAL_CENTRES_HZ`. Cached per rpm (slider moves repeat).
+    """
+    _checks.finite("rpm", rpm)
+    return _longitudinal_band_rms(round(float(rpm), 3)).copy()
+
+
+@summary.section("vehicle18")
+def _summary() -> dict:
+    model = default_model()
+    r = body_response(3000.0, model)
+    peaks = spectra.find_peaks_hz(r.freq_hz, np.abs(r.Z[0]), n=6, prominence_db=6.0,
+                                  fmin_hz=1.0)
+    return {
+        "M": model.M, "C": model.C, "K": model.K,
+        "input_dofs": list(INPUT_DOFS), "body_dof": BODY_DOF,
+        "damped_natural_frequencies_hz": model.modes().freq_hz,
+        "body_velocity_frf_peaks_hz": body_velocity_peaks_hz(model),
+        "body_velocity_peaks_3000rpm_hz": peaks,
+        "paper_modes_hz": list(PAPER_MODES_HZ),
+        "band_centres_hz": spectra.NOMINAL_CENTRES_HZ,
+        "longitudinal_rms_m_s2": {str(rpm): longitudinal_band_rms(rpm)
+                                  for rpm in (1000, 2000, 3000)},
+    }
