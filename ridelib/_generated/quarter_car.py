@@ -9,43 +9,48 @@ from numpy import *  # noqa: F403 - printed expressions use bare numpy names
 
 def mass_matrix(ms, mu):
     """Mass matrix (kg) on x = [x1 wheel, x2 body]."""
+    _z = 0.0 * (ms + mu)
     return numpy.array([
-        [(mu) + (0 * ms + 0 * mu), (0) + (0 * ms + 0 * mu)],
-        [(0) + (0 * ms + 0 * mu), (ms) + (0 * ms + 0 * mu)]
+        [mu + _z, 0 + _z],
+        [0 + _z, ms + _z]
     ])
 
 
 def damping_matrix(cs):
     """Damping matrix (N s/m) on x = [x1, x2]."""
     _x0 = -cs
+    _z = 0.0 * (cs)
     return numpy.array([
-        [(cs) + (0 * cs), (_x0) + (0 * cs)],
-        [(_x0) + (0 * cs), (cs) + (0 * cs)]
+        [cs + _z, _x0 + _z],
+        [_x0 + _z, cs + _z]
     ])
 
 
 def stiffness_matrix(ks, kt):
     """Stiffness matrix (N/m) on x = [x1, x2]."""
     _x0 = -ks
+    _z = 0.0 * (ks + kt)
     return numpy.array([
-        [(ks + kt) + (0 * ks + 0 * kt), (_x0) + (0 * ks + 0 * kt)],
-        [(_x0) + (0 * ks + 0 * kt), (ks) + (0 * ks + 0 * kt)]
+        [ks + kt + _z, _x0 + _z],
+        [_x0 + _z, ks + _z]
     ])
 
 
 def road_input_stiffness(kt):
     """Force per road displacement (N/m), [x1, x2]."""
+    _z = 0.0 * (kt)
     return numpy.array([
-        [(kt) + (0 * kt)],
-        [(0) + (0 * kt)]
+        [kt + _z],
+        [0 + _z]
     ])
 
 
 def road_input_damping(cs):
     """Force per road velocity (N s/m), [x1, x2]."""
+    _z = 0.0 * (cs)
     return numpy.array([
-        [(0) + (0 * cs)],
-        [(0) + (0 * cs)]
+        [0 + _z],
+        [0 + _z]
     ])
 
 
@@ -60,7 +65,8 @@ def transfer_functions(omega, ms, mu, ks, cs, kt):
     _x6 = _x3*kt
     _x7 = _x5*kt
     _x8 = _x0*_x7
-    return ((-_x5*_x6) + (0 * omega + 0 * ms + 0 * mu + 0 * ks + 0 * cs + 0 * kt), (-_x8) + (0 * omega + 0 * ms + 0 * mu + 0 * ks + 0 * cs + 0 * kt), (_x1*_x8) + (0 * omega + 0 * ms + 0 * mu + 0 * ks + 0 * cs + 0 * kt), (-_x2*_x7) + (0 * omega + 0 * ms + 0 * mu + 0 * ks + 0 * cs + 0 * kt), (_x7*(_x4 + _x6)) + (0 * omega + 0 * ms + 0 * mu + 0 * ks + 0 * cs + 0 * kt),)
+    _z = 0.0 * (omega + ms + mu + ks + cs + kt)
+    return (-_x5*_x6 + _z, -_x8 + _z, _x1*_x8 + _z, -_x2*_x7 + _z, _x7*(_x4 + _x6) + _z,)
 
 
 def undamped_natural_frequencies_hz(ms, mu, ks, kt):
@@ -69,7 +75,8 @@ def undamped_natural_frequencies_hz(ms, mu, ks, kt):
     _x1 = _x0 + ks*mu + kt*ms
     _x2 = sqrt(-4*_x0*kt*mu + _x1**2)
     _x3 = (1/4)*sqrt(2)/(pi*sqrt(ms)*sqrt(mu))
-    return ((_x3*sqrt(_x1 - _x2)) + (0 * ms + 0 * mu + 0 * ks + 0 * kt), (_x3*sqrt(_x1 + _x2)) + (0 * ms + 0 * mu + 0 * ks + 0 * kt),)
+    _z = 0.0 * (ms + mu + ks + kt)
+    return (_x3*sqrt(_x1 - _x2) + _z, _x3*sqrt(_x1 + _x2) + _z,)
 
 
 def stiffnesses_for_frequencies(ms, mu, f1, f2):
@@ -79,4 +86,5 @@ def stiffnesses_for_frequencies(ms, mu, f1, f2):
     _x2 = f2**2
     _x3 = sqrt(mu)*sqrt(-4*_x0*_x2*ms - 2*_x1*_x2 + f1**4*mu + f2**4*mu)
     _x4 = 2*pi**2
-    return ((_x4*ms*(_x1 + _x2*mu - _x3)/(ms + mu)) + (0 * ms + 0 * mu + 0 * f1 + 0 * f2), (_x4*(_x3 + mu*(_x0 + _x2))) + (0 * ms + 0 * mu + 0 * f1 + 0 * f2),)
+    _z = 0.0 * (ms + mu + f1 + f2)
+    return (_x4*ms*(_x1 + _x2*mu - _x3)/(ms + mu) + _z, _x4*(_x3 + mu*(_x0 + _x2)) + _z,)

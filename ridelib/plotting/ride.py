@@ -1,0 +1,130 @@
+"""Figure 7 of the paper: (a) the quarter-car schematic, (b) body RMS vs the ISO boundaries.
+
+Both are registered slider figures: ``fig7a`` is static (no sliders), ``fig7b`` redraws for
+speed, road class and exposure time. The numbers come from :mod:`ridelib.ride`; this module
+only draws them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.patches import Rectangle
+
+from .. import iso2631, quarter_car, ride, road, widgets
+from . import COLOURS, decorate
+
+
+def _spring(ax, x, y0, y1, label, *, coils=6, width=0.12):
+    """A zig-zag spring between heights y0 < y1 at abscissa x."""
+    lead = 0.15 * (y1 - y0)
+    ys = np.linspace(y0 + lead, y1 - lead, 2 * coils + 1)
+    xs = x + width * np.array([0] + [(-1) ** k for k in range(1, 2 * coils)] + [0])
+    ax.plot([x, *xs, x], [y0, *ys, y1], color="k", lw=1.2)
+    ax.text(x - width - 0.05, 0.5 * (y0 + y1), label, ha="right", va="center", fontsize=9)
+
+
+def _damper(ax, x, y0, y1, label, *, width=0.12):
+    """A dashpot (cylinder and piston) between heights y0 < y1 at abscissa x."""
+    ym = 0.5 * (y0 + y1)
+    h = 0.3 * (y1 - y0)
+    ax.plot([x, x], [y0, ym - 0.1 * h], color="k", lw=1.2)
+    ax.plot([x - width, x - width, x + width, x + width],
+            [ym + 0.5 * h, ym - 0.5 * h, ym - 0.5 * h, ym + 0.5 * h], color="k", lw=1.2)
+    ax.plot([x - 0.8 * width, x + 0.8 * width], [ym, ym], color="k", lw=2)
+    ax.plot([x, x], [ym, y1], color="k", lw=1.2)
+    ax.text(x + width + 0.05, ym, label, ha="left", va="center", fontsize=9)
+
+
+def _mass(ax, y, h, label, colour):
+    ax.add_patch(Rectangle((-0.75, y), 1.5, h, facecolor=colour, edgecolor="k", alpha=0.35))
+    ax.text(0, y + 0.5 * h, label, ha="center", va="center", fontsize=8.5)
+
+
+def _coordinate(ax, y, name):
+    ax.annotate("", xy=(0.95, y + 0.25), xytext=(0.95, y), arrowprops={"arrowstyle": "->"})
+    ax.text(1.0, y + 0.12, name, ha="left", va="center", fontsize=10)
+
+
+def draw_quarter_car(ax, car: quarter_car.QuarterCar | None = None):
+    """Schematic of Fig. 7(a), labelled with the parameter values of ``car``.
+
+    Returns the coupled undamped natural frequencies it annotates (Hz).
+    """
+    car = car or quarter_car.load()
+    f_body, f_wheel = (float(v) for v in quarter_car.natural_frequencies_hz(car))
+    # Road profile at the bottom.
+    xr = np.linspace(-1.0, 1.0, 200)
+    ax.plot(xr, 0.04 * np.sin(9 * xr) + 0.03 * np.sin(23 * xr + 1), color="0.3", lw=1.5)
+    _coordinate(ax, 0.05, "y (road)")
+    # Tyre, wheel, suspension, body.
+    ax.plot([0, 0], [0.05, 0.25], color="k", lw=1.2)
+    _spring(ax, 0, 0.25, 1.0, f"kt = {car.kt_n_per_m / 1e3:.1f} kN/m")
+    _mass(ax, 1.0, 0.45, f"1: wheel  mu = {car.mu_kg:g} kg", COLOURS[1])
+    _coordinate(ax, 1.15, "x1")
+    _spring(ax, -0.3, 1.45, 2.45, f"ks = {car.ks_n_per_m / 1e3:.2f} kN/m")
+    _damper(ax, 0.3, 1.45, 2.45, f"cs = {car.cs_ns_per_m:.0f} N s/m\n"
+            f"(zeta = {float(car.body_damping_ratio):.2f})")
+    _mass(ax, 2.45, 0.6, f"2: body  ms = {car.ms_kg:g} kg", COLOURS[0])
+    _coordinate(ax, 2.65, "x2")
+    ax.text(0, 3.25, f"undamped: body {f_body:.3f} Hz, wheel {f_wheel:.2f} Hz\n"
+            "(paper: 2.033 Hz, 11.74 Hz)", ha="center", va="bottom", fontsize=9)
+    ax.set_xlim(-1.6, 1.6)
+    ax.set_ylim(-0.1, 3.7)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title("Fig. 7(a): quarter-car model")
+    return f_body, f_wheel
+
+
+@widgets.slider_figure("fig7a", notebook="06_ride_quality", sliders={}, report_grid={},
+                       figsize=(5.0, 5.5))
+def draw_fig7a(axes):
+    """Static figure: the quarter car drawn from ``data/quarter_car.toml``."""
+    f_body, f_wheel = draw_quarter_car(axes[0])
+    return f"undamped natural frequencies {f_body:.3f} Hz (body), {f_wheel:.2f} Hz (wheel)"
+
+
+def plot_assessment(ax, a: ride.Assessment):
+    """Fig. 7(b): body RMS per 1/3-octave band and the ISO boundaries, log-log."""
+    fc = a.band_centres_hz
+    ax.loglog(fc, a.vertical_rms_m_s2, "-o", ms=3, color=COLOURS[0], label="vertical, body")
+    ax.loglog(fc, a.vertical_boundary_m_s2, "-", lw=2, color=COLOURS[0], alpha=0.45,
+              label=f"vertical, ISO FDP {a.exposure}")
+    if a.longitudinal_rms_m_s2 is not None:
+        ax.loglog(fc, a.longitudinal_rms_m_s2, "--o", ms=3, color=COLOURS[1],
+                  label="longitudinal, body")
+    else:
+        ax.text(0.02, 0.03, ride.NOT_AVAILABLE, transform=ax.transAxes, color=COLOURS[1])
+    ax.loglog(fc, a.longitudinal_boundary_m_s2, "--", lw=2, color=COLOURS[1], alpha=0.45,
+              label=f"longitudinal, ISO FDP {a.exposure}")
+    ex = a.vertical_exceeds
+    ax.plot(fc[ex], a.vertical_rms_m_s2[ex], "o", mfc="none", mec="k", ms=8,
+            label="exceeds")
+    lex = a.longitudinal_exceeds
+    if lex is not None and lex.any():
+        ax.plot(fc[lex], a.longitudinal_rms_m_s2[lex], "o", mfc="none", mec="k", ms=8)
+    decorate(ax, title=f"Fig. 7(b): {a.speed_kmh:g} km/h, {a.road} road "
+                       f"(Sg(n0) = {a.road_sg_n0_m3 * 1e6:g}e-6 m^2/(cycles/m))",
+             xlabel="1/3-octave band centre (Hz)", ylabel="RMS acceleration (m/s$^2$)",
+             xlim=(0.9, 90))
+    ax.legend(fontsize=8, loc="upper left", ncols=2)
+    return ax
+
+
+@widgets.slider_figure(
+    "fig7b", notebook="06_ride_quality",
+    sliders={
+        "speed_kmh": widgets.Slider(20, 160, 10, 80, "speed (km/h)"),
+        "road": widgets.Choice(road.WONG_CLASSES, "average", "road class (Wong / ISO)"),
+        "exposure": widgets.Choice(iso2631.exposure_labels(), "4 h", "exposure time"),
+    },
+    report_grid={"speed_kmh": range(20, 161, 20), "road": road.WONG_CLASSES,
+                 "exposure": ["4 h"]},
+    figsize=(7.5, 4.8),
+)
+def draw_fig7b(axes, speed_kmh=ride.PAPER_SPEED_KMH, road=ride.PAPER_ROAD,
+               exposure=ride.PAPER_EXPOSURE):
+    """Fig. 7(b) for one speed, road class and exposure time; returns the verdict."""
+    a = ride.paper_assessment(speed_kmh, road, exposure)
+    plot_assessment(axes[0], a)
+    return a.verdict
