@@ -1,0 +1,263 @@
+"""Engine excitation: invariants of the torques, the synthetic traces, the trace loader."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ridelib import engine, spectra
+
+GEOM = engine.geometry()
+FULL = np.linspace(-360.0, 360.0, 28801)  # one cycle, 0.025 deg
+
+
+# ------------------------------------------------------------------ torques and invariants
+def test_inertia_torque_has_zero_mean_and_grows_as_omega_squared():
+    a = FULL[:-1]
+    t1 = engine.inertia_torque(a, 1000.0)
+    t3 = engine.inertia_torque(a, 3000.0)
+    assert abs(t1.mean()) < 1e-9 * np.abs(t1).max()
+    np.testing.assert_allclose(t3, 9.0 * t1, rtol=1e-12, atol=1e-12)
+    # amplitude of the 2nd order: (1/2) m_r r^2 omega^2 (Eq. 4)
+    amp = 0.5 * GEOM.reciprocating_mass_kg * GEOM.crank_radius_m**2 * (2 * np.pi * 50) ** 2
+    c2 = 2 * np.mean(t3 * np.sin(2 * np.radians(a)))
+    assert c2 == pytest.approx(-amp, rel=1e-3)
+
+
+def test_mean_gas_torque_times_4pi_is_indicated_work():
+    p = engine.cycle_pressure(FULL)
+    work = engine.indicated_work_j(FULL, p)
+    tg = engine.gas_torque(FULL, p)
+    integral = np.sum(0.5 * (tg[1:] + tg[:-1]) * np.diff(np.radians(FULL)))
+    assert work > 100.0  # a firing cycle does positive work
+    assert integral == pytest.approx(work, rel=1e-6)
+    # the first-order Eq. (3) does not conserve it exactly, but to better than 1 %
+    tg3 = engine.gas_torque(FULL, p, formula="paper")
+    int3 = np.sum(0.5 * (tg3[1:] + tg3[:-1]) * np.diff(np.radians(FULL)))
+    assert int3 == pytest.approx(work, rel=1e-2)
+    assert abs(int3 - work) > 1e-6 * work
+
+
+def test_series_error_scales_as_lambda_squared_and_cubed():
+    lam = np.array([0.02, 0.04, 0.08])
+    err = engine.series_error(lam)
+    np.testing.assert_allclose(err["inertia"][1:] / err["inertia"][:-1], 4.0, rtol=0.05)
+    np.testing.assert_allclose(err["gas"][1:] / err["gas"][:-1], 8.0, rtol=0.05)
+    paper = engine.series_error(1 / 3.5)
+    assert 0.0 < paper["gas"][0] < 0.01 and 0.01 < paper["inertia"][0] < 0.06
+
+
+def test_exact_and_series_torques_agree_to_second_order_at_engine_geometry():
+    a = FULL
+    lam = GEOM.crank_radius_m / GEOM.conrod_m
+    ti = engine.inertia_torque(a, 3000.0)
+    ti4 = engine.inertia_torque(a, 3000.0, formula="paper")
+    scale = 0.5 * GEOM.reciprocating_mass_kg * GEOM.crank_radius_m**2 * (100 * np.pi) ** 2
+    # exact - Eq. (4) = -(lam^2/2) scale sin(4 theta) + O(lam^3)
+    lead = -0.5 * lam**2 * scale * np.sin(4 * np.radians(a))
+    assert np.abs(ti - ti4).max() > 0.4 * lam**2 * scale
+    assert np.abs(ti - ti4 - lead).max() < 1.5 * lam**3 * scale
+
+
+def test_firing_order_phases():
+    np.testing.assert_array_equal(GEOM.phase_deg(), [0.0, 540.0, 180.0, 360.0])
+    assert GEOM.conrod_m == pytest.approx(3.5 * 0.043)
+    assert GEOM.reciprocating_mass_kg == pytest.approx(0.5 + 0.6 / 3)
+
+
+# ------------------------------------------------------------------ excitation interface
+def test_excitation_interface_and_means():
+    ex = engine.excitation(2000)
+    n = ex.time_s.size
+    assert ex.fs_hz >= 2000 and n == int(2.0 * ex.fs_hz)
+    assert ex.torque_nm.shape == (4, n) and ex.total_torque_nm.shape == (n,)
+    np.testing.assert_allclose(np.diff(ex.time_s), 1 / ex.fs_hz, rtol=1e-9)
+    ct = engine.torques(2000)
+    # T_f,i have zero mean over the whole cycles of the record
+    np.testing.assert_allclose(ex.torque_nm[:, ct.cycle_mask].mean(axis=1), 0.0, atol=1e-9)
+    np.testing.assert_allclose(ex.torque_nm.sum(axis=0) + ct.mean_nm().sum(),
+                               ex.total_torque_nm, atol=1e-9)
+    assert engine.excitation(2000.0001) is ex  # cached on the rounded speed
+    with pytest.raises(ValueError):
+        ex.torque_nm[0, 0] = 1.0
+
+
+def test_mean_torque_matches_indicated_work_of_the_record():
+    # 4 cylinders x W / (4 pi) from the noise-free nominal cycle, within cycle scatter
+    w = engine.indicated_work_j(FULL, engine.cycle_pressure(FULL))
+    for rpm in engine.PAPER_RPM:
+        mean = engine.numbers(rpm)["mean_torque_nm"]
+        assert mean == pytest.approx(4 * w / (4 * np.pi) * np.mean(
+            engine.cycle_model().cylinder_heat_factor), rel=0.05)
+
+
+@pytest.mark.parametrize("rpm", [799.0, 6001.0, float("nan")])
+def test_rpm_out_of_range_is_rejected(rpm):
+    with pytest.raises(ValueError, match="rpm"):
+        engine.excitation(rpm)
+
+
+def test_model_speed_matches_shipped_trace_and_covers_range():
+    # the shipped 2000 rpm trace is the model at 2000 rpm rounded to 0.1 mbar
+    model = engine.synthetic_trace(2000)
+    shipped = engine.shipped_trace(2000)
+    np.testing.assert_allclose(shipped.pressure_pa, model.pressure_pa, atol=6.0)
+    for rpm in (800, 6000):
+        ex = engine.excitation(rpm)
+        assert np.isfinite(ex.torque_nm).all()
+
+
+def test_half_order_lines_exist_at_3000_rpm():
+    ex = engine.excitation(3000)
+    f, X, _ = spectra.windowed_fft(ex.total_torque_nm - ex.total_torque_nm.mean(), ex.fs_hz)
+    amp = np.abs(X)
+
+    def at(fr):
+        return amp[np.argmin(np.abs(f - fr))]
+
+    floor = np.median([at(fr) for fr in (12.5, 37.5, 62.5, 87.5)])
+    for k in (1, 3):  # odd multiples of rpm/120 = 25 Hz exist only through cylinder variation
+        assert at(25.0 * k) > 2.5 * floor
+    assert at(100.0) > 50 * at(25.0)  # the firing order (2nd engine order) dominates
+    # without cylinder-to-cylinder differences the 25 Hz line drops to the floor
+    import dataclasses
+
+    cyc = dataclasses.replace(engine.cycle_model(), cylinder_heat_factor=(1.0,) * 4,
+                              cylinder_phase_offset_deg=(0.0,) * 4)
+    tr = engine.synthetic_trace(3000, cyc=cyc)
+    ex0 = engine.excitation_from_trace(tr)
+    f0, X0, _ = spectra.windowed_fft(ex0.total_torque_nm - ex0.total_torque_nm.mean(), ex0.fs_hz)
+    assert np.abs(X0)[np.argmin(np.abs(f0 - 25.0))] < 0.5 * at(25.0)
+
+
+def test_shipped_numbers_are_plausible():
+    for rpm in engine.PAPER_RPM:
+        n = engine.numbers(rpm)
+        assert 18.0 < n["peak_pressure_bar"] < 40.0
+        assert 40.0 < n["mean_torque_nm"] < 120.0
+    i1 = engine.numbers(1000)["inertia_torque_peak_nm"]
+    i3 = engine.numbers(3000)["inertia_torque_peak_nm"]
+    assert i3 == pytest.approx(9 * i1, rel=1e-3)
+
+
+def test_summary_section():
+    doc = engine._summary()
+    assert set(doc["geometry"]) == {"bore_m", "stroke_m", "crank_radius_m", "conrod_m",
+                                    "reciprocating_mass_kg", "firing_order"}
+    assert set(doc["by_rpm"]) == {"1000", "2000", "3000"}
+    assert set(doc["by_rpm"]["3000"]) == {"mean_torque_nm", "gas_torque_peak_nm",
+                                          "inertia_torque_peak_nm", "peak_pressure_bar"}
+
+
+def test_import_is_light():
+    code = "import ridelib.engine, sys; print('sympy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+# ------------------------------------------------------------------ synthetic trace files
+def test_same_seed_same_bytes(tmp_path):
+    paths = engine.write_synthetic_traces(tmp_path)
+    for p in paths:
+        assert p.read_bytes() == engine.data_path("engine", p.name).read_bytes(), p.name
+        assert p.stat().st_size < 1.5e6
+    other = engine.write_synthetic_traces(tmp_path / "s2", rpms=(1000,), seed=1)
+    assert other[0].read_bytes() != paths[0].read_bytes()
+
+
+def test_generator_refuses_to_overwrite_data():
+    with pytest.raises(ValueError, match="refusing to overwrite"):
+        engine.write_synthetic_traces(engine.data_path("engine"), rpms=(1000,))
+
+
+def test_shipped_trace_is_labelled_synthetic():
+    tr = engine.shipped_trace(1000)
+    assert tr.meta["synthetic"] == "True" and tr.meta["seed"] == str(engine.cycle_model().seed)
+    head = engine.trace_file(1000).read_text().splitlines()[1]
+    assert "SYNTHETIC" in head
+
+
+def test_command_line_writes_traces(tmp_path):
+    rc = engine.main(["--write-traces", str(tmp_path), "--rpm", "1500"])
+    assert rc == 0 and (tmp_path / "pressure_1500rpm.csv").exists()
+
+
+# ------------------------------------------------------------------ loader
+def _write(tmp_path, text, name="trace.csv"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _good_rows(n=1300, rpm=1000.0, unit_scale=1.0):
+    t = np.arange(n) * 1e-4  # 0.13 s > one cycle (0.12 s) at 1000 rpm
+    p = engine.cycle_pressure(-360.0 + 6 * rpm * t) / 1e5 * unit_scale
+    return t, p
+
+
+def _csv(t, p, header="time_s,pressure_bar", meta="# rpm: 1000\n"):
+    rows = "\n".join(f"{a:.4f},{b:.5f}" for a, b in zip(t, p, strict=True))
+    return f"{meta}{header}\n{rows}\n"
+
+
+def test_loader_reads_a_good_file_in_any_unit(tmp_path):
+    t, p = _good_rows()
+    tr = engine.load_pressure_trace(_write(tmp_path, _csv(t, p)))
+    assert tr.rpm == 1000.0 and tr.pressure_pa.shape == (1, t.size)
+    # phase estimated from the pressure peak lands near the true -360 deg start
+    assert abs(((tr.crank_angle_at_start_deg + 360.0) + 360) % 720 - 360) < 5.0
+    tr2 = engine.load_pressure_trace(
+        _write(tmp_path, _csv(t, p * 100, "time_s,p_kPa"), "k.csv"))
+    np.testing.assert_allclose(tr2.pressure_pa, tr.pressure_pa, rtol=1e-4)
+    # crank-angle axis, rpm given as an argument
+    ang = -360.0 + 6 * 1000.0 * t
+    text = "crank_angle_deg,p_MPa\n" + "\n".join(
+        f"{a:.3f},{b / 10:.6f}" for a, b in zip(ang, p, strict=True))
+    tr3 = engine.load_pressure_trace(_write(tmp_path, text, "a.csv"), rpm=1000)
+    assert tr3.crank_angle_at_start_deg == pytest.approx(-360.0)
+    # single-cylinder trace gives four phased cylinders and a full excitation
+    ex = engine.excitation_from_trace(tr3)
+    assert ex.torque_nm.shape[0] == 4 and np.isfinite(ex.torque_nm).all()
+    p4 = tr3.cylinder_pressures(tr3.time_s)
+    i = np.argmax(p4[0])
+    j = np.argmax(p4[2])  # cylinder 3 fires 180 deg (0.03 s) after cylinder 1
+    assert abs(abs(tr3.time_s[j] - tr3.time_s[i]) - 0.03) < 2e-3 or \
+        abs(abs(tr3.time_s[j] - tr3.time_s[i]) - 0.09) < 2e-3
+
+
+@pytest.mark.parametrize("kind, match", [
+    ("non_monotonic", r"row 5, column 1 \(time_s\): axis must increase"),
+    ("nan", r"row 7, column 2 \(pressure_bar\).*not finite"),
+    ("negative", r"row 9, column 2 \(pressure_bar\).*negative"),
+    ("unit", r"column 2 'pressure_psi' has unknown pressure unit 'psi'"),
+    ("axis", r"column 1 is 'angle'"),
+    ("no_rpm", r"no engine speed"),
+    ("short", r"less than one full cycle"),
+    ("text", r"row 6, column 2 \(pressure_bar\): 'abc' is not a number"),
+])
+def test_loader_rejects_broken_files(tmp_path, kind, match):
+    t, p = _good_rows()
+    rows = [f"{a:.4f},{b:.5f}" for a, b in zip(t, p, strict=True)]
+    header, meta = "time_s,pressure_bar", "# rpm: 1000\n"
+    # the header takes lines 1-2, so data row k sits on line k + 3 (1-based, k from 0)
+    if kind == "non_monotonic":
+        rows[2] = rows[1]
+    elif kind == "nan":
+        rows[4] = f"{t[4]:.4f},nan"
+    elif kind == "negative":
+        rows[6] = f"{t[6]:.4f},-0.5"
+    elif kind == "unit":
+        header = "time_s,pressure_psi"
+    elif kind == "axis":
+        header = "angle,pressure_bar"
+    elif kind == "no_rpm":
+        meta = "# engine: test\n"
+    elif kind == "short":
+        rows = rows[:600]
+    elif kind == "text":
+        rows[3] = f"{t[3]:.4f},abc"
+    path = _write(tmp_path, meta + header + "\n" + "\n".join(rows) + "\n")
+    with pytest.raises(ValueError, match=match) as info:
+        engine.load_pressure_trace(path)
+    assert str(path) in str(info.value)
