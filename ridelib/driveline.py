@@ -363,7 +363,7 @@ def simulate(model: LumpedModel, time_s, torque_nm, input_dofs=INPUT_DOFS, y0=No
         return A @ y + (1 - a) * Bu[:, k] + a * Bu[:, k + 1]
 
     sol = solve_ivp(rhs, (t[0], t[-1]), y0, t_eval=t, method="DOP853", rtol=rtol, atol=atol,
-                    jac=A, max_step=dt)
+                    max_step=dt)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
     return sol.y

@@ -301,7 +301,8 @@ class LumpedModel:
         )
 
     def _pole_tolerance(self) -> float:
-        return 1e-9 * max(1.0, np.abs(self._eig[0]).max())
+        # Defective zero eigenvalues split by about sqrt(eps) * |A| in floating point.
+        return 1e-8 * max(1.0, np.abs(self._eig[0]).max())
 
     def rigid_body_poles(self) -> int:
         """Number of poles at 0 (free rigid-body motion, e.g. an unrestrained body)."""

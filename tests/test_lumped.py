@@ -1,0 +1,150 @@
+"""Lumped-model machinery: symbolic vs numeric assembly, matrix properties, routes."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from ridelib import driveline, lumped, vehicle
+from ridelib._generated import lumped as gen
+from ridelib.lumped import Damper, Dof, LumpedModel, Spring
+from ridelib.symbolic import lumped as sym
+
+
+def _three_mass(c=2.0):
+    """A small chain with a gear, grounded at the end (a toy driveline)."""
+    return LumpedModel(
+        [Dof("a", 0.2), Dof("b", 0.05), Dof("c", 1.0)],
+        [Spring("k1", 2e3, "a", "b"), Spring("k2", 5e3, "b", "c", ca=1 / 3.0),
+         Spring("k3", 1e4, "c")],
+        [Damper("c1", c, "a", "b"), Damper("c2", c, "b", "c", ca=1 / 3.0),
+         Damper("c3", 5 * c, "c")],
+        name="toy",
+    )
+
+
+def test_generated_stamps_equal_sympy():
+    s = sym.element_stamps()
+    for k, ca, cb in [(3.0, 1.0, -1.0), (2e4, 1 / 3.7, -1.0), (7.0, 1.0, 0.0)]:
+        num = gen.spring_stamp(k, ca, cb)
+        ref = np.array(s["spring"].subs({s["k"]: k, s["c_a"]: ca, s["c_b"]: cb}), dtype=float)
+        np.testing.assert_allclose(num, ref, rtol=1e-14)
+        num = gen.dashpot_stamp(k, ca, cb)
+        ref = np.array(s["dashpot"].subs({s["c"]: k, s["c_a"]: ca, s["c_b"]: cb}), dtype=float)
+        np.testing.assert_allclose(num, ref, rtol=1e-14)
+
+
+@pytest.mark.parametrize("model", [driveline.default_model(), vehicle.default_model()],
+                         ids=["driveline14", "vehicle18"])
+def test_numeric_assembly_equals_symbolic_lagrange(model):
+    M, C, K, subs = sym.equations_of_motion(model, symbolic=True)
+    assert M.shape == (model.n_dof, model.n_dof)
+    for S, N in ((M, model.M), (C, model.C), (K, model.K)):
+        ref = np.array(S.subs(subs).evalf(), dtype=float)
+        np.testing.assert_allclose(N, ref, rtol=1e-12, atol=1e-9 * np.abs(ref).max())
+    # The symbolic matrices are genuinely symbolic: every inertia appears in M.
+    assert all(isinstance(v, sp.Symbol) for v in subs)
+    assert len(M.free_symbols) == model.n_dof
+
+
+def test_driveline_matrices_symmetric_and_definite():
+    m = driveline.default_model()
+    for X in (m.M, m.C, m.K):
+        np.testing.assert_array_equal(X, X.T)
+    assert np.all(np.linalg.eigvalsh(m.M) > 0)
+    # Grounded at the tyre: K is positive definite; C positive semi-definite.
+    assert np.linalg.eigvalsh(m.K).min() > 0
+    assert np.linalg.eigvalsh(m.C).min() > -1e-9 * np.abs(m.C).max()
+
+
+def test_vehicle_asymmetry_is_only_the_rolling_resistance_term():
+    m = vehicle.default_model()
+    vp = vehicle.load_params()
+    dK = m.K - m.K.T
+    dC = m.C - m.C.T
+    mask = np.zeros_like(dK, dtype=bool)
+    mask[vehicle.XU, vehicle.ZU] = mask[vehicle.ZU, vehicle.XU] = True
+    assert np.all(dK[~mask] == 0) and np.all(dC[~mask] == 0)
+    assert dK[vehicle.XU, vehicle.ZU] == pytest.approx(
+        vp.rolling_resistance * vp.tyre_vertical_stiffness)
+    assert dC[vehicle.XU, vehicle.ZU] == pytest.approx(
+        vp.rolling_resistance * vp.tyre_vertical_damping)
+
+
+@pytest.mark.parametrize("model", [_three_mass(), driveline.default_model()],
+                         ids=["toy", "driveline14"])
+def test_modal_equals_direct_including_resonances(model):
+    modes = model.modes()
+    f = np.concatenate([np.linspace(0.1, 200, 500), modes.freq_hz[:6],
+                        modes.undamped_hz[:6]])
+    frf = model.frf([0, 1], None)
+    assert frf.route == "modal"
+    G = frf(f)
+    D = lumped.direct_response(model, f, [0, 1], range(2 * model.n_dof))
+    scale = np.abs(D).reshape(f.size, -1).max(axis=1)
+    err = np.abs(G - D).reshape(f.size, -1).max(axis=1) / scale
+    assert err.max() < 1e-9
+
+
+def test_frf_reciprocity_of_symmetric_model():
+    m = driveline.default_model()
+    f = np.array([1.0, 4.0, 12.5, 50.7, 110.0, 138.0])
+    G = m.frf([1, 4], [1, 4])(f)
+    np.testing.assert_allclose(G[:, 0, 1], G[:, 1, 0], rtol=1e-9)
+
+
+def test_static_limit_is_k_inverse():
+    m = _three_mass()
+    G0 = m.frf([0], range(3))([0.0])[0, :, 0]
+    np.testing.assert_allclose(G0.real, np.linalg.solve(m.K, [1.0, 0, 0]), rtol=1e-9)
+    assert np.abs(G0.imag).max() < 1e-12
+
+
+def test_preallocated_output_and_chunking():
+    m = _three_mass()
+    frf = m.frf([0], None)
+    f = np.linspace(0.0, 100.0, 20001)
+    out = np.empty((f.size, 6, 1), dtype=complex)
+    res = frf(f, out=out)
+    assert res is out
+    np.testing.assert_allclose(out[::997], frf(f[::997]), rtol=1e-12)
+    with pytest.raises(ValueError, match="out must be complex128"):
+        frf(f, out=np.empty((3, 6, 1), dtype=complex))
+
+
+def test_simulation_matches_frequency_domain_steady_state():
+    """Independent route: time integration vs G(iw) for a sinusoidal torque."""
+    m = _three_mass(c=20.0)  # slowest mode decays as exp(-4.3 t): gone by t = 4 s
+    fs, f0 = 2000.0, 7.0
+    t = np.arange(0, 6.0, 1 / fs)
+    u = np.sin(2 * np.pi * f0 * t)[None, :]
+    y = driveline.simulate(m, t, u, input_dofs=[0])
+    G = m.frf([0], [2])([f0])[0, 0, 0]
+    tail = t > 4.0
+    expect = np.abs(G) * np.sin(2 * np.pi * f0 * t[tail] + np.angle(G))
+    assert np.max(np.abs(y[2, tail] - expect)) < 1e-4 * np.abs(G)
+
+
+def test_bad_models_and_arguments_raise_clear_errors():
+    with pytest.raises(ValueError, match="inertia of DOF 'a'"):
+        LumpedModel([Dof("a", 0.0)])
+    with pytest.raises(ValueError, match="stiffness of element 'k1'.*finite"):
+        LumpedModel([Dof("a", 1.0)], [Spring("k1", np.inf, "a")])
+    with pytest.raises(ValueError, match="'zz' is not a DOF"):
+        LumpedModel([Dof("a", 1.0)], [Spring("k1", 1.0, "a", "zz")])
+    with pytest.raises(ValueError, match="ca = 0"):
+        LumpedModel([Dof("a", 1.0), Dof("b", 1.0)], [Spring("k1", 1.0, "a", "b", ca=0.0)])
+    m = _three_mass()
+    with pytest.raises(ValueError, match="inputs must be an index in 0..2"):
+        m.frf([5])
+    with pytest.raises(ValueError, match="freq_hz must be >= 0"):
+        m.frf([0])([-1.0])
+    free = m.replace(k3=0.0, c3=0.0)
+    with pytest.raises(ValueError, match="not asymptotically stable"):
+        free.frf([0])
+    # A free rigid-body mode is accepted for f > 0 only where asked for.
+    rigid = free.frf_rigid([0], [2])
+    assert np.isfinite(rigid([1.0])).all()
+    with pytest.raises(ValueError, match="infinite at freq_hz = 0"):
+        rigid([0.0, 1.0])
+    with pytest.raises(ValueError, match="no DOF or element named"):
+        m.replace(k99=1.0)

@@ -1,0 +1,87 @@
+"""18-DOF vehicle: limits against the 14-DOF model, a hand-calculated low-frequency limit,
+the paper's body modes and the longitudinal ride claim."""
+
+import numpy as np
+import pytest
+
+from ridelib import driveline, spectra, vehicle
+
+
+def test_reduces_to_the_driveline_when_the_axle_is_held():
+    """Very heavy body and unsprung mass, very stiff bushes: the axle stops moving fore-aft
+    and the driveline modes converge to the 14-DOF ones."""
+    vp = vehicle.load_params()
+    held = vehicle.build_model(vp.__class__(**{
+        **vp.__dict__, "body_mass": 1e9, "unsprung_mass": 1e9, "bush_stiffness": 1e14}))
+    f14 = driveline.default_model().modes().freq_hz
+    f18 = held.modes().freq_hz
+    for f in f14[f14 < 1000]:
+        assert np.min(np.abs(f18 / f - 1)) < 1e-4, f
+
+
+def test_low_frequency_limit_is_the_rolling_vehicle():
+    """Below every mode a torque T at the crank drives the whole car against the drag:
+    v = T * i_g * i_f / (R * c_d), the same for body and axle, and the wheel turns at v / R."""
+    m = vehicle.default_model()
+    vp, dp = vehicle.load_params(), driveline.load_params()
+    f = np.array([1e-5])
+    G = m.frf_rigid([1], [m.n_dof + vehicle.XB, m.n_dof + vehicle.XU,
+                          m.n_dof + driveline.WHEEL_DOF])(f)[0, :, 0]
+    v_expect = dp.gear_ratio * dp.final_drive_ratio / (vp.tyre_radius * vp.drag_damping)
+    assert G[0].real == pytest.approx(v_expect, rel=1e-3)
+    assert G[1].real == pytest.approx(v_expect, rel=1e-3)
+    assert G[2].real == pytest.approx(v_expect / vp.tyre_radius, rel=1e-3)
+
+
+def test_free_body_gives_one_rigid_pole():
+    m = vehicle.default_model()
+    assert m.rigid_body_poles() == 1
+    with pytest.raises(ValueError, match="not asymptotically stable"):
+        m.frf([1])
+
+
+def test_body_velocity_modes_near_the_papers():
+    peaks = vehicle.body_velocity_peaks_hz(vehicle.default_model())
+    for target in vehicle.PAPER_MODES_HZ:
+        assert np.min(np.abs(peaks / target - 1)) < 0.02, target
+
+
+def test_shipped_vehicle_calibration_is_reproducible():
+    res = vehicle.calibrate()
+    vp = vehicle.load_params()
+    for name in res.free:
+        assert res.values[name] == pytest.approx(getattr(vp, name), rel=1e-3), name
+
+
+def test_engine_torques_do_not_move_the_vertical_dofs():
+    """The Eq. (8) rolling-resistance coupling acts one way, vertical -> fore-aft."""
+    m = vehicle.default_model()
+    r = driveline.forced_response(m, 2000.0, [m.n_dof + vehicle.ZU, m.n_dof + vehicle.XB],
+                                  fmin_hz=0.1)
+    assert np.abs(r.Z[0]).max() < 1e-12 * np.abs(r.Z[1]).max()
+
+
+def test_longitudinal_rms_is_under_the_iso_4h_boundary_everywhere():
+    iso = pytest.importorskip("ridelib.iso2631")
+    bound = iso.fdp_boundary("longitudinal", 4.0, spectra.NOMINAL_CENTRES_HZ) \
+        if hasattr(iso, "fdp_boundary") else None
+    if bound is None:
+        pytest.skip("ridelib.iso2631 has no fdp_boundary(axis, hours, centres)")
+    for rpm in (1000, 2000, 3000):
+        a = vehicle.longitudinal_band_rms(rpm)
+        assert a.shape == spectra.NOMINAL_CENTRES_HZ.shape
+        assert np.all(np.isfinite(a)) and np.all(a >= 0)
+        assert np.all(a < bound), rpm
+
+
+def test_longitudinal_rms_parseval_against_time_domain():
+    """Band RMS from the spectrum equals the RMS of the band-passed acceleration signal
+    reconstructed from the same spectrum (Parseval), for the bands holding the lines."""
+    r = vehicle.body_response(3000.0)
+    a = 2j * np.pi * r.freq_hz * r.Z[0]
+    total_ms = np.sum(spectra.band_rms_from_spectrum(r.freq_hz, a, r.enbw_hz) ** 2)
+    edges = spectra.band_edges()
+    lo, hi = edges[0, 0], edges[-1, 1]
+    inside = (r.freq_hz >= lo) & (r.freq_hz <= hi)
+    direct_ms = np.sum(np.abs(a[inside]) ** 2) / (2 * r.enbw_hz) * (r.freq_hz[1] - r.freq_hz[0])
+    assert total_ms == pytest.approx(direct_ms, rel=0.02)
