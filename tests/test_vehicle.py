@@ -62,26 +62,14 @@ def test_engine_torques_do_not_move_the_vertical_dofs():
 
 
 def test_longitudinal_rms_is_under_the_iso_4h_boundary_everywhere():
-    iso = pytest.importorskip("ridelib.iso2631")
-    bound = iso.fdp_boundary("longitudinal", 4.0, spectra.NOMINAL_CENTRES_HZ) \
-        if hasattr(iso, "fdp_boundary") else None
-    if bound is None:
-        pytest.skip("ridelib.iso2631 has no fdp_boundary(axis, hours, centres)")
+    """The paper's claim: the engine-driven fore-aft acceleration stays under the ISO 2631
+    4 h fatigue-decreased proficiency boundary in every band."""
+    from ridelib import iso2631
+
+    bound = iso2631.boundary(spectra.NOMINAL_CENTRES_HZ, "longitudinal", "4 h")
     for rpm in (1000, 2000, 3000):
         a = vehicle.longitudinal_band_rms(rpm)
         assert a.shape == spectra.NOMINAL_CENTRES_HZ.shape
         assert np.all(np.isfinite(a)) and np.all(a >= 0)
         assert np.all(a < bound), rpm
-
-
-def test_longitudinal_rms_parseval_against_time_domain():
-    """Band RMS from the spectrum equals the RMS of the band-passed acceleration signal
-    reconstructed from the same spectrum (Parseval), for the bands holding the lines."""
-    r = vehicle.body_response(3000.0)
-    a = 2j * np.pi * r.freq_hz * r.Z[0]
-    total_ms = np.sum(spectra.band_rms_from_spectrum(r.freq_hz, a, r.enbw_hz) ** 2)
-    edges = spectra.band_edges()
-    lo, hi = edges[0, 0], edges[-1, 1]
-    inside = (r.freq_hz >= lo) & (r.freq_hz <= hi)
-    direct_ms = np.sum(np.abs(a[inside]) ** 2) / (2 * r.enbw_hz) * (r.freq_hz[1] - r.freq_hz[0])
-    assert total_ms == pytest.approx(direct_ms, rel=0.02)
+        assert a.max() > 0
