@@ -1,56 +1,182 @@
-"""Slider front-ends for the notebooks (ipywidgets).
+"""Slider figures: one registry feeds the live notebook sliders and the offline report.
 
-Every interactive figure is ``interactive_figure(draw, **sliders)``: ``draw(ax, **values)``
-redraws one figure from ridelib results; the same ``draw`` makes the static figure and the
-precomputed frames of the offline HTML report, so the three never disagree.
+A plotting module registers each interactive figure with :func:`slider_figure`::
+
+    @slider_figure("fig4b", notebook="04_driveline_forced",
+                   sliders={"rpm": Slider(800, 6000, 50, 3000, "engine speed (rpm)")},
+                   report_grid={"rpm": range(1000, 3001, 250)})
+    def draw_fig4b(axes, rpm):
+        ...draw on axes (a list of Axes)...
+        return "one-line status, e.g. the ISO verdict"   # or None
+
+In a notebook, ``rl.widgets.show("fig4b")`` gives live ipywidgets sliders that call the same
+function; ``ridelib.report`` renders it over ``report_grid`` into precomputed frames for the
+offline HTML, so the notebook, its slider and the report never disagree.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
+import itertools
 import time
+from collections.abc import Callable, Sequence
+
+#: Modules holding registered slider figures (imported on first look-up).
+FIGURE_MODULES = (
+    "ridelib.plotting.engine",
+    "ridelib.plotting.driveline",
+    "ridelib.plotting.vehicle",
+    "ridelib.plotting.ride",
+    "ridelib.plotting.beyond",
+)
 
 
-def interactive_figure(draw, *, figsize=(7.0, 4.0), ncols: int = 1, **sliders):
-    """Show a figure with one ipywidgets slider per keyword argument.
+@dataclasses.dataclass(frozen=True)
+class Slider:
+    """A numeric slider: ``min``..``max`` by ``step``, starting at ``value``."""
 
-    Parameters
-    ----------
-    draw : callable
-        ``draw(axes, **values) -> str | None``: clears and redraws the axes; may return a
-        one-line status (e.g. the ISO verdict) shown under the figure.
-    **sliders : ipywidgets.ValueWidget
-        Widgets whose ``value`` feeds ``draw``.
+    min: float
+    max: float
+    step: float
+    value: float
+    label: str
+
+
+@dataclasses.dataclass(frozen=True)
+class Choice:
+    """A slider over named options (e.g. road classes), starting at ``value``."""
+
+    options: Sequence
+    value: object
+    label: str
+
+
+@dataclasses.dataclass(frozen=True)
+class SliderFigure:
+    """A registered interactive figure (see the module docstring)."""
+
+    name: str
+    notebook: str
+    draw: Callable
+    sliders: dict
+    report_grid: dict
+    ncols: int = 1
+    figsize: tuple = (7.0, 4.0)
+
+    def frames(self):
+        """Every combination of the report grid, as dicts of slider values."""
+        keys = list(self.report_grid)
+        for combo in itertools.product(*(list(self.report_grid[k]) for k in keys)):
+            yield dict(zip(keys, combo, strict=True))
+
+
+_REGISTRY: dict[str, SliderFigure] = {}
+
+
+def slider_figure(name, *, notebook, sliders, report_grid, ncols=1, figsize=(7.0, 4.0)):
+    """Decorator registering ``draw(axes, **values) -> str | None`` as figure ``name``."""
+
+    def register(draw):
+        missing = set(sliders) ^ set(report_grid)
+        if missing:
+            raise ValueError(f"slider figure {name!r}: sliders and report_grid differ in {missing}")
+        _REGISTRY[name] = SliderFigure(
+            name, notebook, draw, dict(sliders), dict(report_grid), ncols, tuple(figsize)
+        )
+        return draw
+
+    return register
+
+
+def _load() -> None:
+    for mod in FIGURE_MODULES:
+        try:
+            importlib.import_module(mod)
+        except ModuleNotFoundError as exc:
+            if exc.name != mod:
+                raise
+
+
+def registry() -> dict[str, SliderFigure]:
+    """All registered slider figures by name."""
+    _load()
+    return dict(_REGISTRY)
+
+
+def get(name: str) -> SliderFigure:
+    """The registered slider figure ``name`` (``ValueError`` listing the known ones)."""
+    figs = registry()
+    if name not in figs:
+        raise ValueError(f"unknown slider figure {name!r}; known: {sorted(figs)}")
+    return figs[name]
+
+
+def render(name: str, **values):
+    """Draw figure ``name`` for these slider values on a new figure; return (fig, status)."""
+    from .plotting import new_axes
+
+    spec = get(name)
+    fig, axes = new_axes(1, spec.ncols, figsize=spec.figsize)
+    axes = list(axes) if spec.ncols > 1 else [axes]
+    status = spec.draw(axes, **values)
+    return fig, status
+
+
+def _make_widget(key, s):
+    import ipywidgets as W
+
+    style = {"description_width": "initial"}
+    layout = W.Layout(width="60%")
+    if isinstance(s, Choice):
+        return W.SelectionSlider(options=list(s.options), value=s.value, description=s.label,
+                                 continuous_update=True, style=style, layout=layout)
+    is_int = all(float(v).is_integer() for v in (s.min, s.max, s.step, s.value))
+    cls = W.IntSlider if is_int else W.FloatSlider
+    conv = int if is_int else float
+    return cls(min=conv(s.min), max=conv(s.max), step=conv(s.step), value=conv(s.value),
+               description=s.label, continuous_update=True, style=style, layout=layout)
+
+
+def show(name: str, **initial):
+    """Live sliders for figure ``name`` (ipywidgets); keyword arguments set start values.
 
     Returns
     -------
     ipywidgets.VBox
-        The sliders, the figure output and the status line.
+        The sliders, the figure and a status line (the draw function's message and the time
+        the redraw took).
     """
     import ipywidgets as W
     import matplotlib.pyplot as plt
+    from IPython.display import display
 
-    from .plotting import use_style
+    from .plotting import new_axes
 
-    use_style()
+    spec = get(name)
+    widgets = {k: _make_widget(k, s) for k, s in spec.sliders.items()}
+    for k, v in initial.items():
+        if k not in widgets:
+            raise ValueError(f"figure {name!r} has no slider {k!r}; sliders: {list(widgets)}")
+        widgets[k].value = v
     out = W.Output()
     status = W.HTML()
-    fig, axes = plt.subplots(1, ncols, figsize=figsize, layout="constrained")
-    plt.close(fig)  # shown through `out` on every redraw, not by the inline backend
+    fig, axes = new_axes(1, spec.ncols, figsize=spec.figsize)
+    plt.close(fig)  # displayed through `out` on every redraw, not by the inline backend
+    axes = list(axes) if spec.ncols > 1 else [axes]
 
     def redraw(_change=None):
         t0 = time.perf_counter()
-        values = {k: w.value for k, w in sliders.items()}
         for ax in fig.axes:
             ax.clear()
-        msg = draw(axes, **values)
+        msg = spec.draw(axes, **{k: w.value for k, w in widgets.items()})
         with out:
             out.clear_output(wait=True)
-            from IPython.display import display
-
             display(fig)
-        status.value = (msg or "") + f" <small>({1e3 * (time.perf_counter() - t0):.0f} ms)</small>"
+        ms = 1e3 * (time.perf_counter() - t0)
+        status.value = f"{msg or ''} <small style='color:#888'>(redraw {ms:.0f} ms)</small>"
 
-    for w in sliders.values():
+    for w in widgets.values():
         w.observe(redraw, names="value")
     redraw()
-    return W.VBox([*sliders.values(), out, status])
+    return W.VBox([*widgets.values(), out, status])

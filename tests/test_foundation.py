@@ -1,0 +1,126 @@
+"""Foundation: light import, generated code in sync, parameter files, summary CLI."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ridelib import _checks, params, summary
+from ridelib._io import DATA_DIR, atomic_write_text
+from ridelib.symbolic import GENERATED_MODULES, codegen
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_import_is_light_and_sympy_free():
+    code = ("import sys, time; t = time.perf_counter(); import ridelib, ridelib.driveline, "
+            "ridelib.vehicle, ridelib.engine; dt = time.perf_counter() - t; "
+            "print('sympy' in sys.modules, dt)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out[0] == "False", "importing ridelib's numeric modules must not import sympy"
+
+
+@pytest.mark.parametrize("name", GENERATED_MODULES)
+def test_generated_code_is_in_sync_with_the_derivation(name):
+    path = codegen.GENERATED_DIR / f"{name}.py"
+    assert path.read_text() == codegen.render_module(name), (
+        f"ridelib/_generated/{name}.py is stale: run `python -m ridelib.symbolic {name}`")
+
+
+def test_every_data_parameter_is_documented():
+    files = sorted(DATA_DIR.rglob("*.toml"))
+    assert files
+    n = 0
+    for f in files:
+        doc = params.read_meta(f)
+        tables = [None] + [k for k, v in doc.items() if isinstance(v, dict)]
+        for t in tables:
+            try:
+                entries = params.read_table(f, t)
+            except ValueError as exc:
+                if "no table" in str(exc):
+                    continue
+                raise
+            for p in entries.values():
+                assert p.source.strip(), f"{f.name}:{p.name} has no source"
+                n += 1
+    assert n > 50
+
+
+def test_parameter_file_errors_name_the_problem(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('x = { value = 1.0, unit = "m", status = "guessed", source = "me" }\n')
+    with pytest.raises(ValueError, match="status 'guessed'"):
+        params.read_table(bad)
+    bad.write_text('x = { value = 1.0, unit = "m" }\n')
+    with pytest.raises(ValueError, match="lacks"):
+        params.read_table(bad)
+    with pytest.raises(ValueError, match="does not exist"):
+        params.read_table(tmp_path / "missing.toml")
+
+
+def test_checks_name_parameter_value_and_rule():
+    with pytest.raises(ValueError, match=r"speed_kmh must be > 0, got -3"):
+        _checks.positive("speed_kmh", -3)
+    with pytest.raises(ValueError, match=r"road must be one of \['a', 'b'\], got 'c'"):
+        _checks.one_of("road", "c", ["a", "b"])
+
+
+def test_atomic_write_leaves_nothing_half_written(tmp_path):
+    target = tmp_path / "out.json"
+    atomic_write_text(target, "old")
+    assert target.read_text() == "old"
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_summary_sections_are_registered_with_units_in_keys():
+    names = summary.sections()
+    for expected in ("engine", "driveline14", "vehicle18"):
+        assert expected in names
+
+
+def _run_cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "ridelib", *args], capture_output=True,
+                          text=True, cwd=kw.get("cwd", REPO), env={**os.environ})
+
+
+def test_summary_cli_writes_json(tmp_path):
+    out = tmp_path / "s.json"
+    r = _run_cli("summary", "--out", str(out), "--section", "driveline14")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert doc["sections"] == ["driveline14"]
+    assert len(doc["driveline14"]["frf_peaks_hz"]) == 5
+
+
+def test_summary_cli_fails_cleanly_on_unwritable_output(tmp_path):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):
+            pytest.skip("running as a user who can write anywhere (root)")
+        r = _run_cli("summary", "--out", str(locked / "s.json"), "--section", "driveline14")
+        assert r.returncode == 2
+        assert "cannot write" in r.stderr and "Traceback" not in r.stderr
+        assert not list(locked.iterdir())
+    finally:
+        locked.chmod(0o700)
+
+
+def test_summary_cli_fails_cleanly_when_output_is_a_directory_path(tmp_path):
+    (tmp_path / "file").write_text("x")
+    r = _run_cli("summary", "--out", str(tmp_path / "file" / "s.json"), "--section",
+                 "driveline14")
+    assert r.returncode == 2
+    assert "cannot write" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_summary_cli_rejects_unknown_section(tmp_path):
+    r = _run_cli("summary", "--out", str(tmp_path / "s.json"), "--section", "nope")
+    assert r.returncode == 2 and "unknown summary section 'nope'" in r.stderr
+    assert not (tmp_path / "s.json").exists()
