@@ -80,15 +80,17 @@ def notebooks(notebooks_dir=None) -> list[Path]:
     return sorted(p for p in nb_dir.glob("*.ipynb") if not p.name.startswith("."))
 
 
-def _code_and_data_digest() -> str:
-    """Digest of everything a notebook's output can depend on besides the notebook itself."""
+def _code_and_data_digest(root=REPO) -> str:
+    """Digest of everything a notebook's output can depend on besides the notebook itself:
+    ``root/ridelib/**/*.py`` and every file below ``root/data/`` (names and contents)."""
+    root = Path(root)
     h = hashlib.sha256()
-    files = [p for p in (REPO / "ridelib").rglob("*.py") if "__pycache__" not in p.parts]
-    data = REPO / "data"
+    files = [p for p in (root / "ridelib").rglob("*.py") if "__pycache__" not in p.parts]
+    data = root / "data"
     if data.is_dir():
         files += [p for p in data.rglob("*") if p.is_file()]
     for p in sorted(files):
-        h.update(p.relative_to(REPO).as_posix().encode())
+        h.update(p.relative_to(root).as_posix().encode())
         h.update(b"\0")
         h.update(hashlib.sha256(p.read_bytes()).digest())
     return h.hexdigest()

@@ -58,6 +58,8 @@ def _notebook(cells):
                                  "language": "python"}
     nb.cells = [nbformat.v4.new_markdown_cell(c[3:]) if c.startswith("md:")
                 else nbformat.v4.new_code_cell(c) for c in cells]
+    for i, cell in enumerate(nb.cells):
+        cell.id = f"cell-{i}"  # deterministic bytes: equal notebooks hash equal
     return nb
 
 

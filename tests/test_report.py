@@ -1,0 +1,269 @@
+"""The report builder on two synthetic notebooks (see conftest): pages, frames, failure, reuse."""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import re
+import shutil
+import struct
+from pathlib import Path
+
+import nbformat
+import pytest
+from bs4 import BeautifulSoup
+from conftest import SYNTHETIC_FIGURE, build_quiet, write_synthetic_notebooks
+
+from ridelib import report
+
+NETWORK = re.compile(r"^\s*(https?:)?//", re.I)
+
+
+def _png_size(path_or_bytes) -> tuple[int, int]:
+    raw = path_or_bytes if isinstance(path_or_bytes, bytes) else Path(path_or_bytes).read_bytes()
+    assert raw[:8] == b"\x89PNG\r\n\x1a\n"
+    return struct.unpack(">II", raw[16:24])
+
+
+def _snapshot(folder: Path) -> dict:
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _frames_data(page: str) -> dict:
+    soup = BeautifulSoup(page, "html.parser")
+    (blob,) = soup.select(".rl-frames script.rl-frames-data")
+    return json.loads(blob.string)
+
+
+def test_report_files_and_log(synthetic_report):
+    out, _, log = synthetic_report
+    for name in ("index.html", "01_alpha.html", "02_beta.html", "summary.json", ".build.json",
+                 f"figures/{SYNTHETIC_FIGURE}.png", f"figures/{SYNTHETIC_FIGURE}.pdf"):
+        assert (out / name).is_file(), name
+    assert re.search(r"01_alpha\.ipynb: executed in [\d.]+ s", log)
+    assert re.search(r"02_beta\.ipynb: executed in [\d.]+ s", log)
+    assert re.search(r"total [\d.]+ s", log)
+    assert not list(out.parent.glob(".reports.*")), "scratch folders left behind"
+    total = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
+    assert total < 3e6  # two tiny notebooks: the lab CSS (~0.25 MB/page) dominates
+
+
+@pytest.mark.parametrize("page", ["index.html", "01_alpha.html", "02_beta.html"])
+def test_pages_load_nothing_from_a_network(synthetic_report, page):
+    out, _, _ = synthetic_report
+    text = (out / page).read_text(encoding="utf-8")
+    soup = BeautifulSoup(text, "html.parser")
+    for tag in soup.find_all(["script", "link", "img", "iframe", "source", "embed", "video"]):
+        for attr in ("src", "href"):
+            assert not NETWORK.match(tag.get(attr) or ""), str(tag)[:200]
+    assert not soup.select("script[src]"), "every script must be inline"
+    assert "application/vnd.jupyter.widget" not in text
+    assert not re.search(r"import\(\s*['\"]https?:", text)
+    assert report.external_references(text) == []
+
+
+def test_external_references_detects_cdn_tags():
+    page = ('<script src="https://cdn.example/require.js"></script><link href="//x/y.css">'
+            "<img src='http://x/y.png'><script type=\"module\">import(\"https://m.js\")</script>")
+    assert len(report.external_references(page)) == 4
+    assert report.external_references('<a href="https://doi.org/x">paper</a>') == []
+
+
+def test_notebook_page_content(synthetic_report):
+    out, nb_dir, _ = synthetic_report
+    page = (out / "01_alpha.html").read_text(encoding="utf-8")
+    soup = BeautifulSoup(page, "html.parser")
+    nb = nbformat.read(nb_dir / "01_alpha.ipynb", as_version=4)
+    n_code = sum(c.cell_type == "code" for c in nb.cells)
+    assert len(soup.select("details.rl-code")) == n_code  # every input folded
+    assert soup.title.string == "Alpha: a synthetic wave"
+    assert "alpha table: f = 2 Hz, T = 0.5 s" in page
+    static = [i for i in soup.select(".jp-OutputArea-output img")
+              if i["src"].startswith("data:image/png;base64,")]
+    assert static, "the static figure is inline"
+    # maths typeset into inline SVG, code spans untouched
+    maths = soup.select("img.rl-math, img.rl-math-display")
+    assert {m["alt"] for m in maths} >= {r"\omega t", r"\omega = 2\pi f", r"T = \frac{1}{f}."}
+    assert all(m["src"].startswith("data:image/svg+xml;base64,") for m in maths)
+    assert soup.find("code", string="a $b$ c") is not None
+    # the dead widget output is replaced by the frames, placed in the slider cell
+    (frames,) = soup.select(".rl-frames")
+    cell = frames.find_parent(class_="jp-CodeCell")
+    assert "rl.widgets.show" in cell.get_text()
+    assert "precomputed" in frames.get_text()
+    assert "VBox(" not in page
+    nav = soup.select_one("nav.rl-nav")
+    assert [a["href"] for a in nav.find_all("a")] == ["index.html", "02_beta.html"]
+
+
+def test_frames_cover_the_report_grid(synthetic_report, synthetic_figure):
+    out, _, _ = synthetic_report
+    data = _frames_data((out / "01_alpha.html").read_text(encoding="utf-8"))
+    assert data["keys"] == ["freq_hz", "kind"]
+    assert data["sizes"] == [5, 2]
+    assert data["values"] == [["1", "2", "3", "4", "5"], ["sin", "cos"]]
+    # status strings in itertools.product order (last key fastest), from the draw function
+    expected = [f"period {1 / f:.3g} s ({k})" for f, k in
+                itertools.product([1, 2, 3, 4, 5], ["sin", "cos"])]
+    assert data["status"] == expected
+    assert len(data["frame_image"]) == 10 and len(set(data["frame_image"])) == 10
+    import base64
+
+    png = base64.b64decode(data["images"][0].split(",", 1)[1])
+    assert _png_size(png) == (7 * report.FRAME_DPI, 4 * report.FRAME_DPI)
+    assert len(png) < 60_000  # palette PNG at moderate dpi
+
+
+def test_figure_files_at_default_values(synthetic_report):
+    out, _, _ = synthetic_report
+    assert _png_size(out / "figures" / f"{SYNTHETIC_FIGURE}.png") == (7 * 200, 4 * 200)
+    pdf = (out / "figures" / f"{SYNTHETIC_FIGURE}.pdf").read_bytes()
+    assert pdf.startswith(b"%PDF") and b"/Subtype /Image" not in pdf  # vector, no raster inside
+
+
+def test_index_page(synthetic_report):
+    out, _, _ = synthetic_report
+    soup = BeautifulSoup((out / "index.html").read_text(encoding="utf-8"), "html.parser")
+    assert soup.h1.get_text() == report.PAPER_TITLE
+    hrefs = [a["href"] for a in soup.find_all("a")]
+    assert "01_alpha.html" in hrefs and "02_beta.html" in hrefs
+    assert f"01_alpha.html#rl-frames-{SYNTHETIC_FIGURE}" in hrefs
+    assert f"figures/{SYNTHETIC_FIGURE}.pdf" in hrefs
+    row = soup.find("code", string=SYNTHETIC_FIGURE).find_parent("tr")
+    assert "01_alpha" in row.get_text()
+
+
+def test_claims_table():
+    doc = {"claims": {"claims": [
+        {"id": "shuffle_hz", "paper": 3.996, "ours": 4.0012345, "status": "reproduced",
+         "note": "within 0.2 %"},
+        {"id": "iso_vertical", "paper": "above", "ours": "below", "status": "differs",
+         "note": "road <class> A"},
+    ]}}
+    assert [c["id"] for c in report._claims(doc)] == ["shuffle_hz", "iso_vertical"]
+    page = report.index_page([("01_a.html", "A", "01_a")], {}, doc, {})
+    soup = BeautifulSoup(page, "html.parser")
+    rows = soup.find("th", string="claim").find_parent("table").find_all("tr")[1:]
+    assert [td.get_text() for td in rows[0].find_all("td")] == [
+        "shuffle_hz", "3.996", "4.001", "reproduced", "within 0.2 %"]
+    assert rows[1]["class"] == ["st-differs"]
+    assert "road <class> A" in rows[1].get_text()  # escaped, not markup
+    assert report._claims({}) == [] and report._claims({"claims": {"n": 3}}) == []
+    assert "No <code>claims</code>" in report.index_page([], {}, {}, {})
+
+
+def _pin_digest(monkeypatch, out: Path, nb_dir: Path) -> None:
+    """Pin the ridelib/data digest (other work may edit ridelib meanwhile) and record the
+    previous build in ``out`` as made with it from the notebooks in ``nb_dir``."""
+    monkeypatch.setattr(report, "_code_and_data_digest", lambda root=None: "pinned")
+    state = json.loads((out / ".build.json").read_text())
+    for stem, entry in state["notebooks"].items():
+        entry["hash"] = report.input_hash(nb_dir / f"{stem}.ipynb", "pinned")
+    (out / ".build.json").write_text(json.dumps(state))
+
+
+def test_failing_notebook_leaves_old_report(report_copy, tmp_path, monkeypatch):
+    out, nb_dir = report_copy
+    _pin_digest(monkeypatch, out, nb_dir)  # 01_alpha is reused: only the failing one runs
+    bad = write_synthetic_notebooks(tmp_path / "bad", fail_in="02_beta")
+    (out / "bench.json").write_text("{}")
+    before = _snapshot(out)
+    with pytest.raises(report.NotebookError) as err:
+        build_quiet(out, bad)
+    msg = str(err.value)
+    assert "02_beta.ipynb" in msg and "cell 2" in msg
+    assert "ZeroDivisionError: division by zero" in msg
+    assert _snapshot(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad", "notebooks", "reports"]
+
+
+def test_unchanged_notebooks_are_reused(report_copy, monkeypatch):
+    out, nb_dir = report_copy
+    _pin_digest(monkeypatch, out, nb_dir)
+    (out / "bench.json").write_text('{"kept": true}')
+    old_alpha = (out / "01_alpha.html").read_text(encoding="utf-8")
+
+    log = build_quiet(out, nb_dir)
+    assert "01_alpha.ipynb: unchanged, skipped" in log
+    assert "02_beta.ipynb: unchanged, skipped" in log
+    assert "executing" not in log
+    assert (out / "01_alpha.html").read_text(encoding="utf-8") == old_alpha
+    assert json.loads((out / "bench.json").read_text()) == {"kept": True}  # not ours: kept
+
+    # a changed notebook runs again, the other is still reused; a removed one disappears
+    beta = nbformat.read(nb_dir / "02_beta.ipynb", as_version=4)
+    beta.cells[0].source = "# Beta, edited"
+    nbformat.write(beta, nb_dir / "02_beta.ipynb")
+    (nb_dir / "01_alpha.ipynb").unlink()
+    log = build_quiet(out, nb_dir)
+    assert "02_beta.ipynb: executing" in log and "alpha" not in log
+    assert not (out / "01_alpha.html").exists()
+    soup = BeautifulSoup((out / "02_beta.html").read_text(encoding="utf-8"), "html.parser")
+    assert soup.title.string == "Beta, edited"
+    assert [a["href"] for a in soup.select("nav.rl-nav a")] == ["index.html"]  # nav redone
+
+    log = build_quiet(out, nb_dir, force=True)
+    assert "02_beta.ipynb: executing" in log and "skipped" not in log
+
+
+def test_digest_tracks_code_and_data(tmp_path):
+    (tmp_path / "ridelib" / "__pycache__").mkdir(parents=True)
+    (tmp_path / "data" / "engine").mkdir(parents=True)
+    (tmp_path / "ridelib" / "a.py").write_text("x = 1\n")
+    (tmp_path / "data" / "engine" / "p.csv").write_text("1,2\n")
+    d0 = report._code_and_data_digest(tmp_path)
+    (tmp_path / "ridelib" / "__pycache__" / "a.cpython-311.pyc").write_bytes(b"junk")
+    (tmp_path / "ridelib" / "notes.txt").write_text("not code")
+    assert report._code_and_data_digest(tmp_path) == d0
+    (tmp_path / "data" / "engine" / "p.csv").write_text("1,3\n")
+    d1 = report._code_and_data_digest(tmp_path)
+    assert d1 != d0
+    (tmp_path / "ridelib" / "a.py").write_text("x = 2\n")
+    assert report._code_and_data_digest(tmp_path) not in (d0, d1)
+    nb = tmp_path / "n.ipynb"
+    nb.write_text("{}")
+    assert report.input_hash(nb, "a") != report.input_hash(nb, "b")
+
+
+def test_execute_in_place(tmp_path, capsys):
+    nb_dir = write_synthetic_notebooks(tmp_path / "nb", fail_in="02_beta")
+    beta = nb_dir / "02_beta.ipynb"
+    nb = nbformat.read(beta, as_version=4)
+    del nb.cells[2]  # drop the failing cell: this one must run
+    nbformat.write(nb, beta)
+    report.execute_in_place([beta])
+    done = nbformat.read(beta, as_version=4)
+    code = [c for c in done.cells if c.cell_type == "code"]
+    assert [c.execution_count for c in code] == list(range(1, len(code) + 1))
+    assert code[-1].outputs[0]["text"] == "beta says 42\n"
+    assert not any("execution" in c.metadata for c in code)  # no timing churn in diffs
+    assert "executing 02_beta.ipynb" in capsys.readouterr().out
+
+    failing = write_synthetic_notebooks(tmp_path / "nb2", fail_in="02_beta") / "02_beta.ipynb"
+    before = failing.read_bytes()
+    with pytest.raises(report.NotebookError, match=r"02_beta\.ipynb: cell 2 raised"):
+        report.execute_in_place([failing])
+    assert failing.read_bytes() == before
+
+
+def test_bad_input(tmp_path, synthetic_figure):
+    with pytest.raises(ValueError, match="notebooks_dir"):
+        report.build(tmp_path / "r", notebooks_dir=tmp_path / "missing", sections=[])
+    with pytest.raises(ValueError, match="unknown slider figure 'nope'"):
+        report.build(tmp_path / "r", notebooks_dir=tmp_path, sections=[], figures=["nope"])
+    with pytest.raises(ValueError, match="not an existing .ipynb"):
+        report.execute_in_place([tmp_path / "x.txt"])
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ValueError, match="not a folder"):
+        report.build(tmp_path / "file", notebooks_dir=tmp_path, sections=[], figures=[])
+    assert not (tmp_path / "r").exists()
+
+
+def test_empty_notebook_folder_builds_an_index(tmp_path, synthetic_figure, capsys):
+    (tmp_path / "nb").mkdir()
+    report.build(tmp_path / "r", notebooks_dir=tmp_path / "nb", sections=[], figures=[])
+    assert (tmp_path / "r" / "index.html").is_file()
+    assert sorted(p.name for p in (tmp_path / "r").glob("*.html")) == ["index.html"]
+    shutil.rmtree(tmp_path / "r")
