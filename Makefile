@@ -25,7 +25,7 @@ summary: $(STAMP)
 	$(BIN)/python -m ridelib summary --out reports/summary.json
 
 lint: $(STAMP)
-	$(BIN)/ruff check ridelib tests benchmarks
+	$(BIN)/ruff check .
 
 test: $(STAMP) lint
 	$(BIN)/python -m pytest tests
