@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import weakref
 
 import numpy as np
 import scipy.linalg as sla
@@ -402,16 +403,47 @@ class FrequencyResponse:
     """Evaluator of ``G(iw)`` for fixed inputs and outputs (see :meth:`LumpedModel.frf`).
 
     The slider-independent work (eigendecomposition, residue matrix) is done once here;
-    each call costs one complex ``(N x 2n) @ (2n x p*m)`` product.
+    each call costs one complex ``(N x q) @ (q x p*m)`` product, ``q = 2n`` basis functions
+    (plus one per coupled pair of a deflated cluster, see Notes).
 
     Attributes
     ----------
     route : str
         ``"modal"`` or ``"direct"`` (second-order solve), chosen by the conditioning guard.
+    condition : float
+        2-norm condition number of the (balanced) similarity transform the modal route
+        uses: the eigenvector matrix, or, with a deflated cluster, ``[Q1, (Q1 X + Q2) V2]``.
+    eigenvector_condition : float
+        Condition number of the plain (balanced) eigenvector matrix.
+    deflated : int
+        Number of poles evaluated in the triangular (Schur) block instead of as simple
+        poles (0: plain modal expansion, or the direct route).
+
+    Notes
+    -----
+    Modal route: ``A`` is balanced (``Ab = D^-1 A D``) and ``Ab = V diag(lambda) V^-1``, so
+    ``G = sum_k HV[:, k] (V^-1 B)[k, :] / (iw - lambda_k)``. Its rounding error grows with
+    the eigenvector conditioning. A free rigid body restrained only by a weak drag (the
+    18-DOF vehicle: poles 0 and -c_d/m = -0.013 rad/s) gives a nearly *defective* pair whose
+    two eigenvectors are almost parallel (condition ~3e6), although every other mode is well
+    conditioned. Such poles (individual eigenvalue condition numbers above
+    :attr:`DEFLATE_KAPPA`, real, at most :attr:`MAX_DEFLATE` of them) are deflated: an
+    ordered real Schur form ``Ab = Q [[T11, T12], [0, T22]] Q^T`` puts them in the
+    upper-triangular ``T11``, the Sylvester equation ``T11 X - X T22 = -T12`` decouples
+    the blocks, and ``T22 = V2 diag(lambda) V2^-1`` is diagonalised. The cluster's
+    resolvent ``(sI - T11)^-1`` is evaluated exactly by back substitution (entries
+    ``r_a``, ``t_ab r_a r_b``, ... with ``r_a = 1 / (s - t_aa)``), so no ill-conditioned
+    eigenvector is ever formed. If the resulting transform is still worse conditioned than
+    :attr:`MAX_CONDITION` (e.g. nearly defective oscillatory modes), ``route="auto"``
+    falls back to the direct second-order solve.
     """
 
-    #: Eigenvector condition number above which the modal route is not trusted.
+    #: Condition number of the modal similarity transform above which "auto" goes direct.
     MAX_CONDITION = 1e6
+    #: Individual eigenvalue condition number above which a real pole is deflated.
+    DEFLATE_KAPPA = 1e4
+    #: Largest number of poles deflated into the triangular block.
+    MAX_DEFLATE = 4
     #: Frequencies per chunk (bounds the temporary memory).
     CHUNK = 8192
 
@@ -426,19 +458,54 @@ class FrequencyResponse:
         _checks.one_of("route", route, ("auto", "modal", "direct"))
         model.require_stable(allow_rigid_body)
         self.rigid = model.rigid_body_poles() > 0
-        lam, V, Vinv, cond = model._eig
-        self.condition = cond
+        dec = _modal_decomposition(model)
+        self.eigenvector_condition = dec.eigenvector_condition
+        self.condition = dec.condition
         if route == "auto":
-            route = "modal" if cond < self.MAX_CONDITION else "direct"
+            route = "modal" if dec.condition < self.MAX_CONDITION else "direct"
         self.route = route
+        self.deflated = dec.T11.shape[0] if route == "modal" else 0
         _, B = model.state_space(self.inputs)
-        self._lam = lam
-        if route == "modal":
-            HV = V[self.outputs, :]          # (p, 2n)
-            WB = Vinv @ B                    # (2n, m)
-            # P[k, o*m + i] = HV[o, k] * WB[k, i]: residues of every (output, input) pair.
-            self._P = (HV.T[:, :, None] * WB[:, None, :]).reshape(lam.size, -1)
+        self._lam = dec.lam
         self.shape = (len(self.outputs), len(self.inputs))
+        if route == "modal":
+            HV = dec.L[self.outputs, :]        # (p, q) left factors at the outputs
+            WB = dec.R @ B                     # (q, m)
+            # P[k, o*m + i] = HV[o, k] * WB[k, i]: residues of every (output, input) pair.
+            P = (HV.T[:, :, None] * WB[:, None, :]).reshape(dec.lam.size, -1)
+            # A state that no input reaches through the pattern of A (e.g. the vehicle's
+            # vertical DOFs under engine torque: the coupling is one-way) has G exactly 0;
+            # the modal sum would leave rounding noise there, so its residues are zeroed.
+            zero = ~_reachable(model.state_space(self.inputs)[0], B)[self.outputs].ravel()
+            P[:, zero] = 0
+            if self.deflated:
+                H1 = dec.L1[self.outputs, :]   # (p, c)
+                B1 = dec.R1 @ B                # (c, m)
+                pairs = [(a, b) for a in range(self.deflated) for b in range(a, self.deflated)]
+                P1 = np.stack([(H1[:, a, None] * B1[None, b, :]).ravel() for a, b in pairs])
+                P1[:, zero] = 0
+                P = np.concatenate([P.astype(complex), P1.astype(complex)])
+                self._pairs = pairs
+            self._P = np.ascontiguousarray(P, dtype=complex)
+            self._T11 = dec.T11
+
+    def _basis(self, s: np.ndarray) -> np.ndarray:
+        """The basis functions of the modal route at ``s = iw`` (N,), shape (N, q)."""
+        Rk = 1.0 / (s[:, None] - self._lam[None, :])
+        if not self.deflated:
+            return Rk
+        # Resolvent of the upper-triangular cluster block by back substitution:
+        # inv[a, a] = r_a, inv[a, b] = r_a * sum_{a < l <= b} T11[a, l] inv[l, b].
+        T = self._T11
+        c = T.shape[0]
+        r = 1.0 / (s[:, None] - np.diag(T)[None, :])
+        inv = {}
+        for b in range(c):
+            inv[b, b] = r[:, b]
+            for a in range(b - 1, -1, -1):
+                acc = sum(T[a, l] * inv[l, b] for l in range(a + 1, b + 1))
+                inv[a, b] = r[:, a] * acc
+        return np.concatenate([Rk, np.stack([inv[p] for p in self._pairs], axis=1)], axis=1)
 
     def __call__(self, freq_hz, out: np.ndarray | None = None) -> np.ndarray:
         """G at ``freq_hz`` (Hz, >= 0); shape ``(N, outputs, inputs)``, complex.
@@ -466,12 +533,92 @@ class FrequencyResponse:
         for s in range(0, N, self.CHUNK):
             sl = slice(s, min(N, s + self.CHUNK))
             if self.route == "modal":
-                Rk = 1.0 / (2j * np.pi * f[sl, None] - self._lam[None, :])
-                np.matmul(Rk, self._P, out=flat[sl])
+                np.matmul(self._basis(2j * np.pi * f[sl]), self._P, out=flat[sl])
             else:
                 flat[sl] = direct_response(self.model, f[sl], self.inputs,
                                            self.outputs).reshape(-1, p * m)
         return out
+
+
+def _reachable(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """(2n, m) bool: state j is driven by input i through the nonzero pattern of A, B."""
+    adj = (A != 0).astype(np.int64)
+    reach = B != 0
+    while True:
+        grown = reach | ((adj @ reach) > 0)
+        if np.array_equal(grown, reach):
+            return reach
+        reach = grown
+
+
+@dataclasses.dataclass(frozen=True)
+class _Decomposition:
+    """``A = L diag(lam) R + L1 T11 R1`` (``R L = I``, ``R1 L1 = I``); see FrequencyResponse."""
+
+    lam: np.ndarray
+    L: np.ndarray
+    R: np.ndarray
+    T11: np.ndarray
+    L1: np.ndarray
+    R1: np.ndarray
+    condition: float
+    eigenvector_condition: float
+
+
+_DECOMPOSITIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _modal_decomposition(model: LumpedModel) -> _Decomposition:
+    """Eigen- (or deflated block-) decomposition of the model's A, cached per model."""
+    dec = _DECOMPOSITIONS.get(model)
+    if dec is None:
+        dec = _DECOMPOSITIONS[model] = _decompose(model)
+    return dec
+
+
+def _decompose(model: LumpedModel) -> _Decomposition:
+    lam, V, Vinv, cond = model._eig
+    A, _ = model.state_space([0])
+    N2 = A.shape[0]
+    empty = np.zeros((N2, 0))
+    plain = _Decomposition(lam, V, Vinv, np.zeros((0, 0)), empty, empty.T, cond, cond)
+    # Individual eigenvalue condition numbers kappa_k = |x_k| |y_k| (y_k^H x_k = 1), on
+    # the balanced matrix (the diagonal scaling cancels in each product x_k y_k^H).
+    Ab, T = sla.matrix_balance(A, permute=False, separate=True)
+    scale = T[0]
+    Vb, Wb = V / scale[:, None], Vinv * scale[None, :]
+    kappa = np.linalg.norm(Vb, axis=0) * np.linalg.norm(Wb, axis=1)
+    bad = kappa > FrequencyResponse.DEFLATE_KAPPA
+    tol = model._pole_tolerance()
+    c = int(bad.sum())
+    if (c == 0 or c > FrequencyResponse.MAX_DEFLATE or c == lam.size
+            or np.any(np.abs(lam[bad].imag) > tol)):
+        return plain
+    # Ordered real Schur form with the flagged poles leading. gees recomputes the
+    # eigenvalues (a nearly defective pair moves by ~kappa*eps*|A|), so select by
+    # proximity: nearer to a flagged pole than half the gap to the others.
+    gap = np.abs(lam[bad][:, None] - lam[~bad][None, :]).min()
+    flagged = lam[bad]
+
+    def select(re, im):
+        return np.abs(re + 1j * im - flagged).min() < 0.5 * gap
+
+    Tb, Q, sdim = sla.schur(Ab, output="real", sort=select)
+    T11, T12, T22 = Tb[:c, :c], Tb[:c, c:], Tb[c:, c:]
+    if sdim != c or np.any(np.tril(T11, -1) != 0):
+        return plain
+    X = sla.solve_sylvester(T11, -T22, -T12)
+    lam2, V2 = sla.eig(T22)
+    Q1, Q2 = Q[:, :c], Q[:, c:]
+    L2 = (Q1 @ X + Q2) @ V2
+    Lb = np.concatenate([Q1, L2], axis=1)
+    condition = float(np.linalg.cond(Lb))
+    R2 = sla.solve(V2, Q2.T)
+    R1 = Q1.T - X @ Q2.T
+    return _Decomposition(
+        lam2, L2 * scale[:, None], R2 / scale[None, :], T11,
+        Q1 * scale[:, None], R1 / scale[None, :], condition, cond,
+    )
 
 
 def direct_response(model: LumpedModel, freq_hz, inputs, outputs) -> np.ndarray:
