@@ -64,6 +64,10 @@ class SliderFigure:
     ncols: int = 1
     figsize: tuple = (7.0, 4.0)
 
+    def defaults(self) -> dict:
+        """The start value of every slider."""
+        return {k: s.value for k, s in self.sliders.items()}
+
     def frames(self):
         """Every combination of the report grid, as dicts of slider values."""
         keys = list(self.report_grid)
@@ -113,10 +117,18 @@ def get(name: str) -> SliderFigure:
 
 
 def render(name: str, **values):
-    """Draw figure ``name`` for these slider values on a new figure; return (fig, status)."""
+    """Draw figure ``name`` on a new figure; return (fig, status).
+
+    Sliders not given in ``values`` take their start values.
+    """
     from .plotting import new_axes
 
     spec = get(name)
+    unknown = set(values) - set(spec.sliders)
+    if unknown:
+        raise ValueError(f"figure {name!r} has no slider {sorted(unknown)}; "
+                         f"sliders: {list(spec.sliders)}")
+    values = {**spec.defaults(), **values}
     fig, axes = new_axes(1, spec.ncols, figsize=spec.figsize)
     axes = list(axes) if spec.ncols > 1 else [axes]
     status = spec.draw(axes, **values)
