@@ -134,6 +134,9 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
         resources={"metadata": {"path": str(path.parent.resolve())}},
         record_timing=record_timing,
         on_cell_start=on_cell_start,
+        # the kernel's own log (e.g. "running over TCP without encryption" on every start) is
+        # noise here: cell errors arrive as messages and are reported below
+        extra_arguments=["--IPKernelApp.log_level=CRITICAL"],
     )
     try:
         client.execute()
@@ -270,7 +273,7 @@ def frames_control(name: str, *, dpi: int = FRAME_DPI) -> str:
     spec = widgets.get(name)
     keys = list(spec.report_grid)
     grids = [list(spec.report_grid[k]) for k in keys]
-    if not keys or any(not g for g in grids):
+    if any(not g for g in grids):  # no keys at all is fine: one frame, no slider
         raise ValueError(f"slider figure {name!r} has an empty report_grid: {spec.report_grid}")
     t0 = time.perf_counter()
     images: list[str] = []
@@ -334,8 +337,11 @@ def frames_control(name: str, *, dpi: int = FRAME_DPI) -> str:
 
 _TEX_ALIASES = {r"\le": r"\leq", r"\ge": r"\geq", r"\ne": r"\neq", r"\lt": "<", r"\gt": ">"}
 _TEX_ALIAS_RE = re.compile(r"\\(le|ge|ne|lt|gt)(?![A-Za-z])")
+#: Style switches mathtext does not know; display style is what it draws anyway.
+_TEX_DROP = re.compile(r"\\(displaystyle|textstyle|limits|nolimits)(?![A-Za-z])")
 _DISPLAY_MATH = re.compile(r"\$\$(.+?)\$\$|\\\[(.+?)\\\]", re.S)
-_INLINE_MATH = re.compile(r"(?<![\\$])\$([^$\n]+?)\$(?!\$)|\\\((.+?)\\\)")
+#: Inline maths may wrap onto the next line (as in Jupyter), but not across a blank line.
+_INLINE_MATH = re.compile(r"(?<![\\$])\$((?:[^$\n]|\n(?!\s*\n))+?)\$(?!\$)|\\\((.+?)\\\)")
 
 
 def _math_svg(tex: str, *, size_pt: float) -> tuple[str, float, float] | None:
@@ -344,7 +350,8 @@ def _math_svg(tex: str, *, size_pt: float) -> tuple[str, float, float] | None:
     from matplotlib.font_manager import FontProperties
     from matplotlib.mathtext import MathTextParser
 
-    tex = _TEX_ALIAS_RE.sub(lambda m: _TEX_ALIASES["\\" + m.group(1)], tex.strip())
+    tex = _TEX_DROP.sub("", " ".join(tex.split()))
+    tex = _TEX_ALIAS_RE.sub(lambda m: _TEX_ALIASES["\\" + m.group(1)], tex)
     s = f"${tex}$"
     prop = FontProperties(size=size_pt)
     try:
@@ -360,7 +367,8 @@ def _math_svg(tex: str, *, size_pt: float) -> tuple[str, float, float] | None:
 
 
 def _typeset_math(page: str) -> str:
-    """Replace ``$...$`` / ``$$...$$`` in markdown cells by inline SVG images (mathtext).
+    """Replace ``$...$`` / ``$$...$$`` in markdown cells and LaTeX outputs (sympy) by inline
+    SVG images drawn by matplotlib's mathtext.
 
     MathJax would need a network; mathtext covers the TeX the workbook uses.  Expressions it
     cannot parse are left as TeX in a ``<code class="rl-tex">``.
@@ -396,7 +404,7 @@ def _typeset_math(page: str) -> str:
         out.append(html.escape(text[pos:], quote=False))
         return "".join(out)
 
-    for cell in soup.select("div.jp-RenderedMarkdown"):
+    for cell in soup.select("div.jp-RenderedMarkdown, div.jp-RenderedLatex"):
         for node in list(cell.descendants):
             if not isinstance(node, NavigableString) or "$" not in node and "\\(" not in node \
                     and "\\[" not in node:

@@ -79,6 +79,7 @@ def write_synthetic_notebooks(folder, *, fail_in=None):
         "import matplotlib.pyplot as plt\nimport numpy as np\n"
         "fig, ax = plt.subplots(figsize=(4, 2))\nax.plot(np.arange(5) ** 2)\nplt.show()",
         "print('alpha table: f = 2 Hz, T = 0.5 s')",
+        "from IPython.display import Latex\nLatex(r'$\\displaystyle y = x^{2}$')",
         f'rl.widgets.show("{SYNTHETIC_FIGURE}")',
         "md:## Closing\nMatched: everything (it is synthetic).",
     ])

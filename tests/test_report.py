@@ -88,6 +88,8 @@ def test_notebook_page_content(synthetic_report):
     assert {m["alt"] for m in maths} >= {r"\omega t", r"\omega = 2\pi f", r"T = \frac{1}{f}."}
     assert all(m["src"].startswith("data:image/svg+xml;base64,") for m in maths)
     assert soup.find("code", string="a $b$ c") is not None
+    (latex,) = soup.select(".jp-RenderedLatex img.rl-math")  # sympy-style LaTeX output
+    assert latex["alt"] == r"\displaystyle y = x^{2}"
     # the dead widget output is replaced by the frames, placed in the slider cell
     (frames,) = soup.select(".rl-frames")
     cell = frames.find_parent(class_="jp-CodeCell")
@@ -114,6 +116,18 @@ def test_frames_cover_the_report_grid(synthetic_report, synthetic_figure):
     png = base64.b64decode(data["images"][0].split(",", 1)[1])
     assert _png_size(png) == (7 * report.FRAME_DPI, 4 * report.FRAME_DPI)
     assert len(png) < 60_000  # palette PNG at moderate dpi
+
+
+def test_typeset_math():
+    page = ('<div class="jp-RenderedMarkdown"><p>wrapped $a =\nb$ and $x \\le y$, '
+            "<code>$c$</code>, $\\begin{aligned}z\\end{aligned}$; $5 and\n\n$6</p></div>"
+            '<div class="other">$d$</div>')
+    soup = BeautifulSoup(report._typeset_math(page), "html.parser")
+    assert [i["alt"] for i in soup.select("img.rl-math")] == ["a =\nb", r"x \le y"]
+    assert soup.find("code", string="$c$") is not None
+    assert soup.find("code", class_="rl-tex").get_text() == r"\begin{aligned}z\end{aligned}"
+    assert "$5 and" in soup.get_text() and "$6" in soup.get_text()  # no maths across paragraphs
+    assert soup.select_one("div.other").get_text() == "$d$"  # only markdown / LaTeX outputs
 
 
 def test_figure_files_at_default_values(synthetic_report):
@@ -267,3 +281,19 @@ def test_empty_notebook_folder_builds_an_index(tmp_path, synthetic_figure, capsy
     assert (tmp_path / "r" / "index.html").is_file()
     assert sorted(p.name for p in (tmp_path / "r").glob("*.html")) == ["index.html"]
     shutil.rmtree(tmp_path / "r")
+
+
+def test_cli_exit_code_names_the_failing_notebook(tmp_path, monkeypatch, capsys):
+    """``make report`` runs ``python -m ridelib report``: a failing notebook exits 1."""
+    from ridelib import summary
+    from ridelib.__main__ import main
+
+    bad = write_synthetic_notebooks(tmp_path / "nb", fail_in="02_beta")
+    (bad / "01_alpha.ipynb").unlink()
+    monkeypatch.setattr(report, "NOTEBOOK_DIR", bad)
+    monkeypatch.setattr(summary, "compute", lambda names=None, verbose=False: {})
+    assert main(["report", "--out", str(tmp_path / "reports")]) == 1
+    err = capsys.readouterr().err
+    assert "02_beta.ipynb: cell 2 raised ZeroDivisionError" in err
+    assert not (tmp_path / "reports").exists()
+    assert main(["execute", str(tmp_path / "missing.ipynb")]) == 2

@@ -22,7 +22,9 @@ CHROMIUM_ARGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
 ]
-REPO_REPORT = Path(__file__).resolve().parent.parent / "reports"
+#: The built report checked by test_repo_report_in_browser (``RIDELIB_REPORT_DIR`` overrides).
+REPO_REPORT = Path(os.environ.get("RIDELIB_REPORT_DIR")
+                   or Path(__file__).resolve().parent.parent / "reports")
 LOCAL_SCHEMES = ("file:", "data:", "blob:", "about:")
 
 
@@ -116,8 +118,9 @@ def check_page(browser, page_path: Path, shots: Path) -> dict:
                     statuses.add(now["status"])
                     assert now["at"][j] == pos
                 sliders.nth(j).fill(str(before["at"][j]))
-            assert len(srcs) > 1, f"{page_path.name}: moving a slider never changed the image"
-            assert len(values) > 1, f"{page_path.name}: moving a slider never changed the label"
+            if any(m > 0 for m in before["max"]):
+                assert len(srcs) > 1, f"{page_path.name}: moving a slider never changed the image"
+                assert len(values) > 1, f"{page_path.name}: a slider never changed its label"
             assert not _broken_images(page)
             seen["sliders"].append({"srcs": len(srcs), "statuses": statuses, "before": before})
         assert not errors, f"{page_path.name} console errors after sliding: {errors}"
@@ -166,5 +169,5 @@ def _repo_pages():
 def test_repo_report_in_browser(browser, page_path):
     """The pages of ``reports/`` (after ``make report``), if built."""
     if page_path is None:
-        pytest.skip("no reports/index.html: run `make report` first")
+        pytest.skip(f"no {REPO_REPORT}/index.html: run `make report` first")
     check_page(browser, page_path, REPO_REPORT / "screenshots")
