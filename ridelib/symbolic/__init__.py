@@ -15,4 +15,4 @@ quarter_car
     The 2-DOF quarter-car equations and transfer functions (paper Fig. 7(a), Eq. 10).
 """
 
-GENERATED_MODULES = ("slider_crank", "lumped", "quarter_car")
+GENERATED_MODULES = ("slider_crank", "lumped", "quarter_car", "skyhook")

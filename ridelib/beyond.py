@@ -1,0 +1,530 @@
+"""Beyond the paper: ISO 2631-1:1997 comfort of the paper's car, and the suspension trade-off.
+
+The paper closes: a passive suspension with fixed parameters cannot reduce the low-frequency
+road disturbances and the high-frequency engine ones at once. This module makes that
+quantitative and judges the car with today's standard as well as the 1974 boundaries:
+
+* :func:`comfort` -- weighted RMS ``a_w`` (ISO 2631-1:1997) of the body, vertical (quarter car
+  on the random road, Wk) and longitudinal (18-DOF vehicle under the engine torques, Wd),
+  their vector sum and the Annex C label;
+* :func:`simulate_body_acceleration` -- the time-domain route to the same ``a_w``: a seeded
+  random road, the quarter car's state space integrated in time, the weighting filters
+  applied as digital filters;
+* :func:`compare_standards` -- 1974 FDP / reduced-comfort boundaries vs the 1997 ``a_w`` over
+  speeds and road classes;
+* :func:`sweep` -- comfort, road holding and working space over a (ks, cs) grid, vectorised,
+  for the passive car or with an ideal skyhook damper (``ridelib/symbolic/skyhook.py``);
+  :func:`pareto_mask` and :func:`optimum` pick the trade-off;
+* :func:`body_mode_study` -- softer/stiffer springs: road comfort and the engine-driven
+  longitudinal transmission as the body mode moves.
+
+Everything is in the frequency domain (transfer function x road PSD, Eq. (9)-(10)) except
+the time-domain check.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+from scipy import signal as _signal
+
+from . import _checks, iso2631, quarter_car, ride, spectra, summary, vehicle
+from . import iso2631_1997 as iso97
+from . import road as road_mod
+from ._generated import skyhook as _skyhook
+
+G_M_S2 = 9.80665
+#: Road-holding limit: RMS dynamic tyre load / static load. At 0.3 the load stays positive
+#: within about 3.3 sigma (the tyre leaves the road < 0.1 % of the time for a Gaussian
+#: load), the usual criterion in quarter-car optimisation studies (estimated).
+TYRE_LOAD_RATIO_MAX = 0.3
+#: Working-space limit: RMS suspension travel (m). A mid-size car has about +-80 mm of
+#: travel to the bump stops; 3 sigma inside it gives 80/3 = 27 mm (estimated).
+TRAVEL_RMS_MAX_M = 0.027
+#: Lowest acceptable body-mode frequency (Hz): the static deflection g / (2 pi f)^2 is
+#: 0.25 m at 1 Hz, about the most a passenger car's packaging and load range allow; softer
+#: springs would win every comfort comparison on paper (estimated; 1.0-1.5 Hz is usual).
+F_BODY_MIN_HZ = 1.0
+#: Sample rate (Hz) of the time-domain route: 10 x the 100 Hz band limit of Wk/Wd, so the
+#: prewarped bilinear filters are within 2 % of the analog ones up to 90 Hz.
+TIME_FS_HZ = 1000.0
+
+
+# -- ISO 2631-1:1997 comfort of the paper's car -----------------------------------------------
+def vertical_aw(speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD,
+                car: quarter_car.QuarterCar | None = None,
+                freq_hz=iso97.PSD_GRID_HZ) -> float:
+    """Wk-weighted RMS body vertical acceleration (m/s^2) of the quarter car on the road.
+
+    ``a_w^2 = integral |Wk(f)|^2 |H_x2''(f)|^2 S_y(f) df`` (Eq. (9)-(10) with the 1997
+    weighting instead of 1/3-octave bands), trapezoid on ``freq_hz``.
+    """
+    psd = quarter_car.response_psd(freq_hz, speed_kmh, road, car)
+    return iso97.weighted_rms_from_psd(freq_hz, psd, "vertical")
+
+
+@functools.lru_cache(maxsize=16)
+def longitudinal_aw(rpm: float = ride.PAPER_RPM) -> float:
+    """Wd-weighted RMS body fore-aft acceleration (m/s^2) under the engine torques at ``rpm``.
+
+    From ``vehicle.body_response`` (Eq. (7), 18-DOF model): ``a = i w V`` per bin, weighted
+    by ``|Wd|^2`` and summed as a PSD (Parseval, as the 1/3-octave bands of Fig. 7(b)).
+    """
+    _checks.positive("rpm", rpm)
+    r = vehicle.body_response(float(rpm))
+    accel = 2j * np.pi * r.freq_hz * r.Z[0]
+    return iso97.weighted_rms_from_spectrum(r.freq_hz, accel, r.enbw_hz, "longitudinal")
+
+
+@dataclasses.dataclass(frozen=True)
+class Comfort:
+    """ISO 2631-1:1997 comfort verdict of one operating point (seated, comfort k = 1).
+
+    ``a_v_m_s2`` is the vector sum of the vertical and longitudinal ``a_w`` (lateral not
+    modelled, 0); ``label`` the Annex C reaction of ``a_v``. The vertical value is the body
+    above one wheel (no seat model): the seat would filter the > 4 Hz part.
+    """
+
+    speed_kmh: float
+    road: str
+    rpm: float
+    a_w_vertical_m_s2: float
+    a_w_longitudinal_m_s2: float
+    a_v_m_s2: float
+    label: str
+
+
+def comfort(speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD,
+            rpm: float = ride.PAPER_RPM, car: quarter_car.QuarterCar | None = None) -> Comfort:
+    """The 1997 verdict at one speed/road/engine speed (paper: 80 km/h, average, 3000 rpm)."""
+    rc = road_mod.road_class(road)
+    awz = vertical_aw(speed_kmh, rc.name, car)
+    awx = longitudinal_aw(float(rpm))
+    av = iso97.vector_sum(a_wx=awx, a_wz=awz, purpose="comfort")
+    return Comfort(float(speed_kmh), rc.name, float(rpm), awz, awx, av, iso97.comfort_label(av))
+
+
+# -- time-domain route ------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class TimeRun:
+    """A quarter-car run over a random road, repeated twice so the second pass is steady.
+
+    ``t_s``, ``road_m``, ``body_acceleration_m_s2`` cover both passes; ``period_s`` is one
+    pass (the road profile is periodic over it); ``fs_hz`` the sample rate.
+    """
+
+    t_s: np.ndarray
+    road_m: np.ndarray
+    body_acceleration_m_s2: np.ndarray
+    period_s: float
+    fs_hz: float
+
+    def metrics(self) -> iso97.TimeMetrics:
+        """Wk-weighted RMS, VDV and crest factor of the second (steady) pass."""
+        return iso97.time_metrics(self.body_acceleration_m_s2, self.fs_hz, "vertical",
+                                  settle_s=self.period_s)
+
+
+def _body_acceleration_sos(car: quarter_car.QuarterCar, fs_hz: float) -> np.ndarray:
+    """Road y -> body acceleration, the state space discretised with a first-order hold.
+
+    The FOH discretisation is exact for a road sampled at ``fs_hz`` and interpolated
+    linearly between samples (what ``scipy.signal.lsim`` integrates); as second-order
+    sections it runs in ``sosfilt``'s compiled loop instead of a Python time step.
+    """
+    A, B, C, D = quarter_car.state_space(car)
+    Ad, Bd, Cd, Dd, _ = _signal.cont2discrete((A, B, C[2:3], D[2:3]), 1.0 / fs_hz,
+                                              method="foh")
+    z, p, k = _signal.ss2zpk(Ad, Bd, Cd, Dd)
+    return _signal.zpk2sos(z, p, k)
+
+
+def simulate_body_acceleration(speed_kmh: float = ride.PAPER_SPEED_KMH,
+                               road: str = ride.PAPER_ROAD, duration_s: float = 60.0,
+                               fs_hz: float = TIME_FS_HZ, *, seed: int,
+                               car: quarter_car.QuarterCar | None = None,
+                               f_min_hz: float = 0.1) -> TimeRun:
+    """Body vertical acceleration on a seeded random road, integrated in time.
+
+    ``road.time_profile`` gives a profile with the class's PSD (periodic over
+    ``duration_s``); it is driven twice through the quarter car's state space
+    (``quarter_car.state_space``) so the second pass has no start-up transient.
+
+    Parameters
+    ----------
+    speed_kmh, road : float, str
+        Operating point.
+    duration_s : float
+        One pass (s); its inverse is the frequency resolution of the random road.
+    fs_hz : float
+        Sample rate (Hz), >= 400 (the weighting filters need it).
+    seed : int
+        Seed of the random phases (the same seed, the same road).
+    car : QuarterCar, optional
+    f_min_hz : float
+        Lowest road frequency included (Hz).
+    """
+    car = quarter_car.load() if car is None else car
+    _checks.in_range("fs_hz", fs_hz, 400.0, 1e5)
+    t, y = road_mod.time_profile(road, speed_kmh, duration_s, fs_hz, seed=seed,
+                                 f_min_hz=f_min_hz)
+    y2 = np.tile(y, 2)
+    acc = _signal.sosfilt(_body_acceleration_sos(car, float(fs_hz)), y2)
+    return TimeRun(np.arange(y2.size) / fs_hz, y2, acc, y.size / fs_hz, float(fs_hz))
+
+
+# -- 1974 vs 1997 ---------------------------------------------------------------------------
+def compare_standards(speeds_kmh=(40, 60, 80, 100, 120, 140), roads=road_mod.WONG_CLASSES,
+                      exposure="4 h") -> list[dict]:
+    """The same car judged by ISO 2631 (1974) and ISO 2631-1 (1997), vertical axis.
+
+    Returns
+    -------
+    list of dict
+        One row per (road, speed): ``fdp_ratio`` = worst band RMS / FDP boundary (1974, > 1
+        exceeds), ``fdp_bands_exceeding``, ``reduced_comfort_ratio`` = worst band / (FDP /
+        3.15), ``a_w_m_s2`` (1997, Wk) and ``label`` (Annex C).
+    """
+    rows = []
+    for rname in roads:
+        for v in speeds_kmh:
+            a = ride.assess(float(v), rname, exposure)
+            aw = vertical_aw(float(v), rname)
+            rows.append({
+                "road": a.road, "speed_kmh": float(v),
+                "fdp_ratio": float(np.max(a.vertical_ratio)),
+                "fdp_bands_exceeding": int(np.sum(a.vertical_exceeds)),
+                "reduced_comfort_ratio": float(np.max(
+                    a.vertical_rms_m_s2 / iso2631.boundary(axis="vertical", exposure=exposure,
+                                                           criterion="reduced_comfort"))),
+                "a_w_m_s2": aw, "label": iso97.comfort_label(aw),
+            })
+    return rows
+
+
+# -- suspension sweep -----------------------------------------------------------------------
+#: Frequency range (Hz) of the sweep's integrals: Wk is below 0.02 outside it.
+SWEEP_F_MIN_HZ, SWEEP_F_MAX_HZ = 0.05, 400.0
+
+
+@functools.lru_cache(maxsize=4)
+def _quadrature(nodes_per_band: int = 24, nodes_outside: int = 48):
+    """Gauss-Legendre nodes (in log f) for the sweep: below, inside and above the bands.
+
+    Returns ``f`` (N,), ``w`` (N,) with ``sum(w * S(f))`` the integral over
+    ``SWEEP_F_MIN_HZ``..``SWEEP_F_MAX_HZ``, and ``Wb`` (20, N) with ``Wb @ S(f)`` the mean
+    square in each 1/3-octave band of ``spectra.NOMINAL_CENTRES_HZ`` (the bands are
+    contiguous, so the band nodes tile 0.89-89 Hz).
+    """
+    edges = spectra.band_edges()
+    segs = ([(SWEEP_F_MIN_HZ, edges[0, 0], nodes_outside)]
+            + [(lo, hi, nodes_per_band) for lo, hi in edges]
+            + [(edges[-1, 1], SWEEP_F_MAX_HZ, nodes_outside)])
+    fs, ws = [], []
+    for lo, hi, n in segs:
+        x, w = np.polynomial.legendre.leggauss(n)
+        a, b = np.log(lo), np.log(hi)
+        f = np.exp(0.5 * (b - a) * x + 0.5 * (b + a))
+        fs.append(f)
+        ws.append(0.5 * (b - a) * w * f)
+    f, w = np.concatenate(fs), np.concatenate(ws)
+    Wb = np.zeros((edges.shape[0], f.size))
+    start = nodes_outside
+    for i in range(edges.shape[0]):
+        Wb[i, start:start + nodes_per_band] = w[start:start + nodes_per_band]
+        start += nodes_per_band
+    return f, w, Wb
+
+
+@dataclasses.dataclass(frozen=True)
+class Sweep:
+    """Ride measures over a (ks, cs) grid; 2-D arrays are indexed ``[i_ks, j_cs]``.
+
+    ``a_w_m_s2``: Wk-weighted RMS body acceleration; ``fdp_ratio``: worst 1/3-octave band
+    RMS / ISO 2631 (1974) 4 h FDP boundary (> 1 exceeds); ``tyre_load_ratio``: RMS dynamic
+    tyre force / static wheel load ``(ms + mu) g``; ``travel_rms_m``: RMS suspension
+    travel; ``f_body_hz``: coupled undamped body-mode frequency and
+    ``static_deflection_m`` = ``ms g / ks`` per ks. ``c_sky_ns_per_m`` is the ideal skyhook
+    damping (0: the passive car).
+    """
+
+    ks_n_per_m: np.ndarray
+    cs_ns_per_m: np.ndarray
+    c_sky_ns_per_m: float
+    speed_kmh: float
+    road: str
+    a_w_m_s2: np.ndarray
+    fdp_ratio: np.ndarray
+    tyre_load_ratio: np.ndarray
+    travel_rms_m: np.ndarray
+    f_body_hz: np.ndarray
+    static_deflection_m: np.ndarray
+
+    def objectives(self) -> np.ndarray:
+        """(n_ks * n_cs, 4) array, all minimised: a_w, tyre load ratio, RMS travel, static
+        deflection (the last is what stops the springs from being made ever softer)."""
+        sd = np.broadcast_to(self.static_deflection_m[:, None], self.a_w_m_s2.shape)
+        return np.column_stack([self.a_w_m_s2.ravel(), self.tyre_load_ratio.ravel(),
+                                self.travel_rms_m.ravel(), sd.ravel()])
+
+
+def sweep(ks_n_per_m, cs_ns_per_m, speed_kmh: float = ride.PAPER_SPEED_KMH,
+          road: str = ride.PAPER_ROAD, *, c_sky_ns_per_m: float = 0.0,
+          car: quarter_car.QuarterCar | None = None, chunk: int = 8) -> Sweep:
+    """Comfort, road holding and working space over every (ks, cs) pair, vectorised.
+
+    All measures come from the frequency domain on one quadrature grid (:func:`_quadrature`):
+    ``|H(f)|^2 S_y(f)`` integrated with ``|Wk|^2`` (comfort), per 1/3-octave band (FDP
+    ratio), and plainly (tyre force, travel). ``chunk`` ks rows are evaluated at a time to
+    bound memory.
+
+    Parameters
+    ----------
+    ks_n_per_m, cs_ns_per_m : array_like
+        1-D grids of suspension stiffness (> 0) and passive damping (>= 0).
+    speed_kmh, road : float, str
+        Operating point (paper: 80 km/h, average road).
+    c_sky_ns_per_m : float
+        Ideal skyhook damping to the inertial frame (>= 0); 0 is the passive car.
+    car : QuarterCar, optional
+        Masses and tyre stiffness (its ks, cs are replaced by the grid).
+    """
+    ks = np.atleast_1d(np.asarray(ks_n_per_m, dtype=float))
+    cs = np.atleast_1d(np.asarray(cs_ns_per_m, dtype=float))
+    if ks.ndim != 1 or cs.ndim != 1:
+        raise ValueError("ks_n_per_m and cs_ns_per_m must be 1-D grids")
+    _checks.positive("ks_n_per_m", ks)
+    _checks.non_negative("cs_ns_per_m", cs)
+    _checks.non_negative("c_sky_ns_per_m", c_sky_ns_per_m)
+    rc = road_mod.road_class(road)
+    car = quarter_car.load() if car is None else car
+    f, w, Wb = _quadrature()
+    s_y = road_mod.temporal_psd(f, speed_kmh, rc)
+    wk2 = np.abs(iso97.weighting(f, "vertical")) ** 2
+    fdp = iso2631.boundary(axis="vertical", exposure="4 h")
+    static = (car.ms_kg + car.mu_kg) * G_M_S2
+    omega = 2 * np.pi * f
+    shape = (ks.size, cs.size)
+    a_w, fdp_r, tyre, travel = (np.empty(shape) for _ in range(4))
+    for i0 in range(0, ks.size, chunk):
+        k = ks[i0:i0 + chunk, None, None]
+        c = cs[None, :, None]
+        if c_sky_ns_per_m == 0.0:
+            grid_car = dataclasses.replace(car, ks_n_per_m=k, cs_ns_per_m=c)
+            h = quarter_car.transfer_functions(f, grid_car)
+            acc, trav, force = h["body_acceleration"], h["suspension_travel"], h["tyre_force"]
+        else:
+            _, _, acc, trav, force = _skyhook.transfer_functions(
+                omega, car.ms_kg, car.mu_kg, k, c, float(c_sky_ns_per_m), car.kt_n_per_m)
+        p_acc = np.abs(acc) ** 2 * s_y
+        sl = slice(i0, i0 + chunk)
+        a_w[sl] = np.sqrt(p_acc @ (w * wk2))
+        fdp_r[sl] = np.max(np.sqrt(p_acc @ Wb.T) / fdp, axis=-1)
+        tyre[sl] = np.sqrt((np.abs(force) ** 2 * s_y) @ w) / static
+        travel[sl] = np.sqrt((np.abs(trav) ** 2 * s_y) @ w)
+    f_body = quarter_car.natural_frequencies_hz(dataclasses.replace(car, ks_n_per_m=ks))[0]
+    return Sweep(ks, cs, float(c_sky_ns_per_m), float(speed_kmh), rc.name, a_w, fdp_r, tyre,
+                 travel, np.asarray(f_body), car.ms_kg * G_M_S2 / ks)
+
+
+def pareto_mask(objectives) -> np.ndarray:
+    """Boolean mask of the non-dominated rows of ``objectives`` (n, m), all minimised.
+
+    Row ``i`` is dominated if some row is <= in every column and < in at least one.
+    """
+    p = np.asarray(objectives, dtype=float)
+    if p.ndim != 2:
+        raise ValueError(f"objectives must be a 2-D array (points x criteria), got {p.shape}")
+    _checks.finite("objectives", p)
+    keep = np.ones(p.shape[0], dtype=bool)
+    for start in range(0, p.shape[0], 512):
+        blk = p[start:start + 512]
+        le = np.all(p[None, :, :] <= blk[:, None, :], axis=-1)
+        lt = np.any(p[None, :, :] < blk[:, None, :], axis=-1)
+        keep[start:start + 512] = ~np.any(le & lt, axis=1)
+    return keep
+
+
+@dataclasses.dataclass(frozen=True)
+class Optimum:
+    """The single design :func:`optimum` picks, with its measures."""
+
+    ks_n_per_m: float
+    cs_ns_per_m: float
+    a_w_m_s2: float
+    fdp_ratio: float
+    tyre_load_ratio: float
+    travel_rms_m: float
+    f_body_hz: float
+    index: tuple
+
+
+def optimum(s: Sweep, tyre_load_ratio_max: float = TYRE_LOAD_RATIO_MAX,
+            travel_rms_max_m: float = TRAVEL_RMS_MAX_M,
+            f_body_min_hz: float = F_BODY_MIN_HZ) -> Optimum:
+    """Criterion: minimum ``a_w`` subject to road holding, working space and static deflection.
+
+    Feasible: tyre load ratio <= ``tyre_load_ratio_max``, RMS travel <= ``travel_rms_max_m``
+    and body mode >= ``f_body_min_hz`` (a static-deflection limit). The constrained minimum
+    of ``a_w`` is non-dominated in the four objectives of :meth:`Sweep.objectives` (unless
+    tied), so it lies on the Pareto front of :func:`pareto_mask`.
+
+    Raises
+    ------
+    ValueError
+        If no grid point satisfies the limits.
+    """
+    _checks.positive("tyre_load_ratio_max", tyre_load_ratio_max)
+    _checks.positive("travel_rms_max_m", travel_rms_max_m)
+    _checks.non_negative("f_body_min_hz", f_body_min_hz)
+    ok = ((s.tyre_load_ratio <= tyre_load_ratio_max) & (s.travel_rms_m <= travel_rms_max_m)
+          & (s.f_body_hz[:, None] >= f_body_min_hz))
+    if not ok.any():
+        raise ValueError(
+            f"no (ks, cs) on the grid has tyre load ratio <= {tyre_load_ratio_max}, "
+            f"RMS travel <= {travel_rms_max_m} m and body mode >= {f_body_min_hz} Hz at "
+            f"{s.speed_kmh:g} km/h on a {s.road} road")
+    i, j = np.unravel_index(np.argmin(np.where(ok, s.a_w_m_s2, np.inf)), s.a_w_m_s2.shape)
+    return Optimum(float(s.ks_n_per_m[i]), float(s.cs_ns_per_m[j]), float(s.a_w_m_s2[i, j]),
+                   float(s.fdp_ratio[i, j]), float(s.tyre_load_ratio[i, j]),
+                   float(s.travel_rms_m[i, j]), float(s.f_body_hz[i]), (int(i), int(j)))
+
+
+#: The default grid of the trade-off study: body mode about 0.8-3.5 Hz, damping ratio about
+#: 0.03-1.5 for the paper's sprung mass.
+DEFAULT_KS_N_PER_M = np.geomspace(8e3, 1.6e5, 64)
+DEFAULT_CS_NS_PER_M = np.geomspace(2e2, 1.2e4, 64)
+
+
+@functools.lru_cache(maxsize=32)
+def default_sweep(speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD,
+                  c_sky_ns_per_m: float = 0.0) -> Sweep:
+    """:func:`sweep` on the default 64 x 64 grid, cached per (speed, road, skyhook)."""
+    return sweep(DEFAULT_KS_N_PER_M, DEFAULT_CS_NS_PER_M, speed_kmh, road,
+                 c_sky_ns_per_m=c_sky_ns_per_m)
+
+
+def paper_point(speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD) -> Optimum:
+    """The paper's suspension (``data/quarter_car.toml``) evaluated like a sweep point."""
+    car = quarter_car.load()
+    s = sweep([car.ks_n_per_m], [car.cs_ns_per_m], speed_kmh, road)
+    return Optimum(car.ks_n_per_m, car.cs_ns_per_m, float(s.a_w_m_s2[0, 0]),
+                   float(s.fdp_ratio[0, 0]), float(s.tyre_load_ratio[0, 0]),
+                   float(s.travel_rms_m[0, 0]), float(s.f_body_hz[0]), (0, 0))
+
+
+# -- the paper's conclusion: moving the body mode ---------------------------------------------
+def engine_order_hz(rpm: float, order: float = 0.5) -> float:
+    """Frequency (Hz) of an engine order; order 1/2 is the cycle frequency (24.9 Hz at the
+    paper's 3000 rpm, the first line of Fig. 6)."""
+    _checks.positive("rpm", rpm)
+    return float(rpm) / 60.0 * order
+
+
+def body_mode_study(scales=(0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0),
+                    speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD,
+                    rpm: float = ride.PAPER_RPM) -> list[dict]:
+    """Scale the suspension springs by ``s`` (damping ratio kept) and follow both paths.
+
+    Vertical: the quarter car with ``ks -> s ks`` and ``cs -> sqrt(s) cs`` (same damping
+    ratio): body-mode frequency, ``a_w`` (Wk) on the road, worst FDP ratio, and the
+    suspension transmissibility ``|x2 / x1|`` at the engine's cycle frequency (the
+    frequency-ratio argument of the paper's Sec. 5). Longitudinal: the 18-DOF vehicle with
+    its fore-aft bushes scaled the same way (``kx -> s kx``, ``cx -> sqrt(s) cx``), the
+    Wd-weighted ``a_w`` at ``rpm``.
+    """
+    sc = np.asarray(scales, dtype=float)
+    _checks.positive("scales", sc)
+    car = quarter_car.load()
+    vp = vehicle.load_params()
+    f_eng = engine_order_hz(rpm)
+    rows = []
+    for s in sc:
+        c = dataclasses.replace(car, ks_n_per_m=car.ks_n_per_m * s,
+                                cs_ns_per_m=car.cs_ns_per_m * np.sqrt(s))
+        h = quarter_car.transfer_functions(f_eng, c)
+        model = vehicle.build_model(dataclasses.replace(
+            vp, bush_stiffness=vp.bush_stiffness * s,
+            bush_damping=vp.bush_damping * np.sqrt(s)))
+        r = vehicle.body_response(float(rpm), model)
+        accel = 2j * np.pi * r.freq_hz * r.Z[0]
+        pt = sweep([c.ks_n_per_m], [c.cs_ns_per_m], speed_kmh, road)
+        rows.append({
+            "scale": float(s),
+            "f_body_hz": float(quarter_car.natural_frequencies_hz(c)[0]),
+            "a_w_vertical_m_s2": float(pt.a_w_m_s2[0, 0]),
+            "fdp_ratio": float(pt.fdp_ratio[0, 0]),
+            "travel_rms_m": float(pt.travel_rms_m[0, 0]),
+            "transmissibility_at_engine": float(abs(h["body"] / h["wheel"])),
+            "engine_freq_hz": f_eng,
+            "a_w_longitudinal_m_s2": iso97.weighted_rms_from_spectrum(
+                r.freq_hz, accel, r.enbw_hz, "longitudinal"),
+        })
+    return rows
+
+
+def damping_study(ratios=(0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0),
+                  speed_kmh: float = ride.PAPER_SPEED_KMH, road: str = ride.PAPER_ROAD,
+                  rpm: float = ride.PAPER_RPM) -> list[dict]:
+    """The paper's spring with damping ratios ``ratios``: the passive compromise itself.
+
+    Per ratio: body resonance peak ``max |x2''/y| / (2 pi f)^2`` (the low-frequency road
+    path), the suspension transmissibility ``|x2 / x1|`` at the engine's cycle frequency
+    (the high-frequency path), ``a_w`` (Wk) and the tyre load ratio. A fixed passive damper
+    cannot lower the first without raising the second.
+    """
+    z = np.asarray(ratios, dtype=float)
+    _checks.positive("ratios", z)
+    car = quarter_car.load()
+    cs = z * 2.0 * np.sqrt(car.ks_n_per_m * car.ms_kg)
+    f_eng = engine_order_hz(rpm)
+    f = np.geomspace(0.3, 8.0, 800)
+    s = sweep([car.ks_n_per_m], cs, speed_kmh, road)
+    rows = []
+    for j, (zeta, c) in enumerate(zip(z, cs, strict=True)):
+        h = quarter_car.transfer_functions(np.append(f, f_eng),
+                                           dataclasses.replace(car, cs_ns_per_m=c))
+        rows.append({
+            "damping_ratio": float(zeta), "cs_ns_per_m": float(c),
+            "body_resonance_gain": float(np.max(np.abs(h["body"][:-1]))),
+            "transmissibility_at_engine": float(abs(h["body"][-1] / h["wheel"][-1])),
+            "engine_freq_hz": f_eng,
+            "a_w_vertical_m_s2": float(s.a_w_m_s2[0, j]),
+            "tyre_load_ratio": float(s.tyre_load_ratio[0, j]),
+        })
+    return rows
+
+
+@summary.section("beyond")
+def _summary() -> dict:
+    c = comfort()
+    s = default_sweep()
+    opt = optimum(s)
+    sky = optimum(default_sweep(c_sky_ns_per_m=SKYHOOK_DEMO_NS_PER_M))
+    paper = paper_point()
+    return {
+        "speed_kmh": c.speed_kmh, "road": c.road, "rpm": c.rpm,
+        "a_w_vertical_m_s2": c.a_w_vertical_m_s2,
+        "a_w_longitudinal_m_s2": c.a_w_longitudinal_m_s2,
+        "a_v_m_s2": c.a_v_m_s2,
+        "comfort_label": c.label,
+        "k_factors_comfort": list(iso97.k_factors("comfort")),
+        "paper_suspension": dataclasses.asdict(paper),
+        "optimum_criterion": (
+            f"minimum Wk-weighted a_w over the {s.ks_n_per_m.size} x {s.cs_ns_per_m.size} "
+            f"(ks, cs) grid subject to RMS dynamic tyre load / static load <= "
+            f"{TYRE_LOAD_RATIO_MAX}, RMS suspension travel <= {TRAVEL_RMS_MAX_M} m and "
+            f"body mode >= {F_BODY_MIN_HZ} Hz (static deflection <= 0.25 m)"),
+        "pareto_optimum_ks_n_per_m": opt.ks_n_per_m,
+        "pareto_optimum_cs_ns_per_m": opt.cs_ns_per_m,
+        "pareto_optimum": dataclasses.asdict(opt),
+        "skyhook_c_sky_ns_per_m": SKYHOOK_DEMO_NS_PER_M,
+        "skyhook_optimum": dataclasses.asdict(sky),
+    }
+
+
+#: The ideal skyhook damping shown beside the passive sweep (N s/m): c_sky / (2 sqrt(ks ms))
+#: is about 0.5 on the paper's spring (a choice for the comparison, not a design value).
+SKYHOOK_DEMO_NS_PER_M = 5000.0
