@@ -444,8 +444,9 @@ class FrequencyResponse:
     DEFLATE_KAPPA = 1e4
     #: Largest number of poles deflated into the triangular block.
     MAX_DEFLATE = 4
-    #: Frequencies per chunk (bounds the temporary memory).
-    CHUNK = 8192
+    #: Frequencies per chunk (bounds the temporary memory; 1024-8192 ran equally fast on
+    #: the benchmark machine, 256 and below were slower).
+    CHUNK = 2048
 
     def __init__(self, model: LumpedModel, inputs, outputs=None, route: str = "auto",
                  allow_rigid_body: bool = False):
@@ -488,24 +489,33 @@ class FrequencyResponse:
                 self._pairs = pairs
             self._P = np.ascontiguousarray(P, dtype=complex)
             self._T11 = dec.T11
+            # Outputs laid out as [x_a, x_b, ..., xdot_a, xdot_b, ...] (e.g. all states):
+            # the velocity half is iw times the displacement half.
+            d = self.outputs[: len(self.outputs) // 2]
+            self._P_disp = None
+            if (len(self.outputs) % 2 == 0 and all(o < n for o in d)
+                    and self.outputs[len(d):] == [n + o for o in d]):
+                self._P_disp = np.ascontiguousarray(self._P[:, : len(d) * len(self.inputs)])
 
-    def _basis(self, s: np.ndarray) -> np.ndarray:
-        """The basis functions of the modal route at ``s = iw`` (N,), shape (N, q)."""
-        Rk = 1.0 / (s[:, None] - self._lam[None, :])
-        if not self.deflated:
-            return Rk
-        # Resolvent of the upper-triangular cluster block by back substitution:
-        # inv[a, a] = r_a, inv[a, b] = r_a * sum_{a < l <= b} T11[a, l] inv[l, b].
-        T = self._T11
-        c = T.shape[0]
-        r = 1.0 / (s[:, None] - np.diag(T)[None, :])
-        inv = {}
-        for b in range(c):
-            inv[b, b] = r[:, b]
-            for a in range(b - 1, -1, -1):
-                acc = sum(T[a, l] * inv[l, b] for l in range(a + 1, b + 1))
-                inv[a, b] = r[:, a] * acc
-        return np.concatenate([Rk, np.stack([inv[p] for p in self._pairs], axis=1)], axis=1)
+    def _basis(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        """Fill ``phi`` (N, q) with the modal route's basis functions at ``s = iw`` (N,)."""
+        k = self._lam.size
+        np.subtract(s[:, None], self._lam[None, :], out=phi[:, :k])
+        np.reciprocal(phi[:, :k], out=phi[:, :k])
+        if self.deflated:
+            # Resolvent of the upper-triangular cluster block by back substitution:
+            # inv[a, a] = r_a, inv[a, b] = r_a * sum_{a < l <= b} T11[a, l] inv[l, b].
+            T = self._T11
+            r = 1.0 / (s[:, None] - np.diag(T)[None, :])
+            inv = {}
+            for b in range(T.shape[0]):
+                inv[b, b] = r[:, b]
+                for a in range(b - 1, -1, -1):
+                    acc = sum(T[a, l] * inv[l, b] for l in range(a + 1, b + 1))
+                    inv[a, b] = r[:, a] * acc
+            for col, pair in enumerate(self._pairs, start=k):
+                phi[:, col] = inv[pair]
+        return phi
 
     def __call__(self, freq_hz, out: np.ndarray | None = None) -> np.ndarray:
         """G at ``freq_hz`` (Hz, >= 0); shape ``(N, outputs, inputs)``, complex.
@@ -515,7 +525,8 @@ class FrequencyResponse:
         freq_hz : array_like
             Frequencies (Hz); any order, non-negative.
         out : numpy.ndarray, optional
-            Preallocated complex128 array of shape ``(N, outputs, inputs)`` to fill.
+            Preallocated C-contiguous complex128 array of shape ``(N, outputs, inputs)``
+            to fill.
         """
         f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
         _checks.non_negative("freq_hz", f)
@@ -526,17 +537,31 @@ class FrequencyResponse:
         p, m = self.shape
         if out is None:
             out = np.empty((N, p, m), dtype=complex)
-        elif out.shape != (N, p, m) or out.dtype != np.complex128:
-            raise ValueError(f"out must be complex128 of shape {(N, p, m)}, got "
-                             f"{out.dtype} {out.shape}")
+        elif (out.shape != (N, p, m) or out.dtype != np.complex128
+              or not out.flags.c_contiguous):
+            raise ValueError(f"out must be complex128 of shape {(N, p, m)} and C-contiguous, "
+                             f"got {out.dtype} {out.shape}"
+                             + ("" if out.flags.c_contiguous else " (not contiguous)"))
         flat = out.reshape(N, p * m)
-        for s in range(0, N, self.CHUNK):
-            sl = slice(s, min(N, s + self.CHUNK))
-            if self.route == "modal":
-                np.matmul(self._basis(2j * np.pi * f[sl]), self._P, out=flat[sl])
-            else:
+        if self.route != "modal":
+            for s in range(0, N, self.CHUNK):
+                sl = slice(s, min(N, s + self.CHUNK))
                 flat[sl] = direct_response(self.model, f[sl], self.inputs,
                                            self.outputs).reshape(-1, p * m)
+            return out
+        phi = np.empty((min(N, self.CHUNK), self._P.shape[0]), dtype=complex)
+        half = self._P_disp.shape[1] if self._P_disp is not None else 0
+        for s in range(0, N, self.CHUNK):
+            sl = slice(s, min(N, s + self.CHUNK))
+            iw = 2j * np.pi * f[sl]
+            basis = self._basis(iw, phi[: iw.size])
+            if half:
+                # Velocity states are iw times the displacement states (y = [x, xdot]):
+                # half the product, then one multiply.
+                np.matmul(basis, self._P_disp, out=flat[sl, :half])
+                np.multiply(iw[:, None], flat[sl, :half], out=flat[sl, half:])
+            else:
+                np.matmul(basis, self._P, out=flat[sl])
         return out
 
 
