@@ -1,0 +1,201 @@
+"""Shared pieces of the benchmarks: the two models, the mpmath reference, timing helpers."""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results.md"
+#: The four cylinder torques (J2..J5) drive both models.
+INPUTS = [1, 2, 3, 4]
+#: Working precision of the reference (decimal digits).
+REF_DPS = 32
+
+
+def models():
+    """(label, model, allow_rigid_body) for the 14-DOF driveline and the 18-DOF vehicle."""
+    from ridelib import driveline, vehicle
+
+    return [("14-DOF driveline (28 states)", driveline.default_model(), False),
+            ("18-DOF vehicle (36 states)", vehicle.default_model(), True)]
+
+
+def reference(model, inputs, freq_hz, dps: int = REF_DPS) -> np.ndarray:
+    """G(iw) of every state at ``freq_hz`` in ``dps``-digit arithmetic (mpmath), (N, 2n, m).
+
+    The model's float K, M, C, R are taken as exact; ``Z = K - w^2 M + i w C`` is solved by
+    ``mpmath.lu_solve`` (X = Z^-1 R); the velocity states are ``i w X``. This is the same
+    G as ``H (iwI - A)^-1 B`` with A formed exactly from those matrices (checked by
+    :func:`reference_state_space`), without the rounding of ``A = -M^-1 K`` to floats.
+    """
+    import mpmath as mp
+
+    n = model.n_dof
+    R = model.input_matrix(inputs)
+    K, M, C = ([[mp.mpf(float(x)) for x in row] for row in Y] for Y in (model.K, model.M,
+                                                                       model.C))
+    out = np.empty((len(freq_hz), 2 * n, R.shape[1]), dtype=complex)
+    with mp.workdps(dps):
+        for q, f in enumerate(freq_hz):
+            w = 2 * mp.pi * mp.mpf(float(f))
+            Z = mp.matrix(n, n)
+            for i in range(n):
+                for j in range(n):
+                    Z[i, j] = mp.mpc(K[i][j] - w * w * M[i][j], w * C[i][j])
+            for k in range(R.shape[1]):
+                x = mp.lu_solve(Z, mp.matrix([mp.mpf(float(b)) for b in R[:, k]]))
+                out[q, :n, k] = [complex(x[i]) for i in range(n)]
+                out[q, n:, k] = [complex(mp.mpc(0, w) * x[i]) for i in range(n)]
+    return out
+
+
+def reference_state_space(model, inputs, freq_hz, dps: int = REF_DPS) -> np.ndarray:
+    """As :func:`reference`, by ``mpmath.lu_solve`` of the 2n x 2n ``(iwI - A) Y = B``."""
+    import mpmath as mp
+
+    n = model.n_dof
+    R = model.input_matrix(inputs)
+    out = np.empty((len(freq_hz), 2 * n, R.shape[1]), dtype=complex)
+    with mp.workdps(dps):
+        minv = [1 / mp.mpf(float(model.M[i, i])) for i in range(n)]
+        for q, f in enumerate(freq_hz):
+            w = 2 * mp.pi * mp.mpf(float(f))
+            S = mp.matrix(2 * n, 2 * n)
+            for i in range(n):
+                S[i, i] = mp.mpc(0, w)
+                S[i, n + i] = -1
+                for j in range(n):
+                    S[n + i, j] = minv[i] * mp.mpf(float(model.K[i, j]))
+                    S[n + i, n + j] = minv[i] * mp.mpf(float(model.C[i, j]))
+                S[n + i, n + i] += mp.mpc(0, w)
+            for k in range(R.shape[1]):
+                b = mp.matrix(2 * n, 1)
+                for i in range(n):
+                    b[n + i] = minv[i] * mp.mpf(float(R[i, k]))
+                y = mp.lu_solve(S, b)
+                out[q, :, k] = [complex(y[i]) for i in range(2 * n)]
+    return out
+
+
+def relative_error(G: np.ndarray, ref: np.ndarray) -> np.ndarray:
+    """Per frequency: max |G - ref| over entries / max |ref| over entries, (N,)."""
+    N = ref.shape[0]
+    d = np.abs(np.asarray(G).reshape(N, -1) - ref.reshape(N, -1)).max(axis=1)
+    return d / np.abs(ref.reshape(N, -1)).max(axis=1)
+
+
+def reference_frequencies(model) -> np.ndarray:
+    """Where the reference is evaluated: low end, every damped mode (the resonances), the
+    driveline's |G| peaks and the 9.25 Hz vehicle mode, and a few in between (Hz)."""
+    from ridelib import driveline
+
+    modes = model.modes().freq_hz
+    extra = [0.02, 0.1, 0.5, 2.0, 30.0, 75.0, 200.0, 9.25, *driveline.PAPER_FRF_PEAKS_HZ]
+    return np.unique(np.round(np.concatenate([extra, modes[modes < 250]]), 6))
+
+
+def median_time(fn, repeat: int, min_time: float = 0.0) -> float:
+    """Median wall time of ``fn()`` over ``repeat`` runs (each run may loop to ``min_time``)."""
+    times = []
+    for _ in range(repeat):
+        loops, t0 = 0, time.perf_counter()
+        while True:
+            fn()
+            loops += 1
+            dt = time.perf_counter() - t0
+            if dt >= min_time:
+                break
+        times.append(dt / loops)
+    return statistics.median(times)
+
+
+def machine() -> dict:
+    """Cores, load, BLAS (and its kernel), versions."""
+    import numpy
+    import scipy
+
+    info = {"python": sys.version.split()[0], "platform": platform.platform(),
+            "cpu": _cpu_model(), "cores (os.cpu_count)": os.cpu_count(),
+            "load average (1, 5, 15 min)": ", ".join(f"{x:.2f}" for x in os.getloadavg()),
+            "numpy": numpy.__version__, "scipy": scipy.__version__}
+    try:
+        import control
+        info["python-control"] = control.__version__
+    except ImportError:
+        info["python-control"] = "not installed"
+    try:
+        import slycot  # noqa: F401
+        info["slycot"] = getattr(slycot, "__version__", "installed")
+    except ImportError:
+        info["slycot"] = "not installed"
+    import mpmath
+    info["mpmath"] = mpmath.__version__
+    from threadpoolctl import threadpool_info
+
+    for lib in threadpool_info():
+        key = f"BLAS ({lib.get('prefix')})"
+        info[key] = (f"{lib.get('internal_api')} {lib.get('version')}, kernel "
+                     f"{lib.get('architecture')}, {lib.get('num_threads')} threads, "
+                     f"{lib.get('threading_layer')}")
+    return info
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def md_table(header, rows) -> str:
+    """A GitHub-markdown table."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def write_section(name: str, text: str, path: Path = RESULTS) -> None:
+    """Replace (or append) the section ``name`` of results.md, keeping the others.
+
+    Each benchmark script owns one section between ``<!-- begin NAME -->`` and
+    ``<!-- end NAME -->`` markers, so the scripts can be run alone or by ``run_all.py``.
+    """
+    from ridelib._io import atomic_write_text
+
+    begin, end = f"<!-- begin {name} -->", f"<!-- end {name} -->"
+    block = f"{begin}\n{text.rstrip()}\n{end}"
+    old = path.read_text() if path.exists() else ""
+    if begin in old and end in old:
+        head, rest = old.split(begin, 1)
+        new = head + block + rest.split(end, 1)[1]
+    else:
+        new = (old.rstrip() + "\n\n" if old.strip() else "") + block + "\n"
+    atomic_write_text(path, new)
+
+
+def stamp() -> str:
+    """Date (UTC) and load average, for the top of each section."""
+    import datetime
+
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    return f"Measured {now}; load average (1, 5, 15 min) at the start: {load} on " \
+           f"{os.cpu_count()} cores."
+
+
+def has_slycot() -> bool:
+    try:
+        import slycot  # noqa: F401
+    except ImportError:
+        return False
+    return True

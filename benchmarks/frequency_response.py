@@ -1,0 +1,236 @@
+"""Benchmark: G(iw) of the 14-DOF driveline and the 18-DOF vehicle, 4 inputs, all states out.
+
+Times ridelib's FrequencyResponse (default BLAS threads and BLAS limited to one thread),
+the batched second-order solve ``ridelib.lumped.direct_response`` and python-control 0.10.2
+(``ct.frequency_response``, with slycot's tb05ad when slycot is installed and with its numpy
+fallback) at N = 1 000, 10 000, 100 000 frequencies; measures each against a 32-digit
+mpmath reference at the resonances and between them. Prints the tables and writes the
+``frequency_response`` section of benchmarks/results.md.
+
+Run: ``.venv/bin/python benchmarks/frequency_response.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _common as c  # noqa: E402
+
+SIZES = (1_000, 10_000, 100_000)
+FMIN_HZ, FMAX_HZ = 0.1, 200.0
+
+
+def _control_system(model, inputs):
+    import control as ct
+
+    A, B = model.state_space(inputs)
+    p = A.shape[0]
+    return ct.ss(A, B, np.eye(p), np.zeros((p, B.shape[1])))
+
+
+def _no_slycot(_x):
+    raise ImportError("slycot disabled for this measurement")
+
+
+def methods(model, rigid):
+    """name -> (callable(freq_hz) -> G (N, p, m), note)."""
+    import control as ct
+    from threadpoolctl import threadpool_limits
+
+    from ridelib.lumped import FrequencyResponse, direct_response
+
+    fr = FrequencyResponse(model, c.INPUTS, allow_rigid_body=rigid)
+    states = range(2 * model.n_dof)
+    out = {}
+    route = fr.route + (f" ({fr.deflated} poles deflated)" if fr.deflated else "")
+    out["ridelib"] = (fr, f"route {route}, default BLAS threads")
+
+    def one_thread(f):
+        with threadpool_limits(1, user_api="blas"):
+            return fr(f)
+
+    out["ridelib, 1 BLAS thread"] = (one_thread, "same evaluator under threadpool_limits(1)")
+    out["direct_response"] = (lambda f: direct_response(model, f, c.INPUTS, states),
+                              "batched (K - w^2 M + iwC) X = R")
+    sys_ct = _control_system(model, c.INPUTS)
+
+    def control_default(f):
+        return np.moveaxis(ct.frequency_response(sys_ct, 2 * np.pi * f).complex, -1, 0)
+
+    if c.has_slycot():
+        out["python-control + slycot"] = (control_default, "ct.frequency_response, tb05ad")
+    sys_np = _control_system(model, c.INPUTS)
+    sys_np.slycot_laub = _no_slycot     # horner() then takes its numpy solve per frequency
+
+    def control_numpy(f):
+        return np.moveaxis(ct.frequency_response(sys_np, 2 * np.pi * f).complex, -1, 0)
+
+    out["python-control (numpy)"] = (control_numpy, "ct.frequency_response, no slycot")
+    return fr, out
+
+
+def plain_modal(model, freq_hz):
+    """The modal expansion without deflation (what the guard refuses for the vehicle)."""
+    lam, V, Vinv, _ = model._eig
+    _, B = model.state_space(c.INPUTS)
+    s = 2j * np.pi * np.asarray(freq_hz)
+    return np.einsum("ok,nk,ki->noi", V, 1 / (s[:, None] - lam[None, :]), Vinv @ B)
+
+
+def scipy_siso(model, freq_hz, output):
+    """scipy.signal.freqresp of the SISO entry J2 -> ``output`` (it goes through zpk)."""
+    from scipy import signal
+
+    A, B = model.state_space([1])
+    C = np.zeros((1, A.shape[0]))
+    C[0, output] = 1.0
+    _, H = signal.freqresp(signal.StateSpace(A, B, C, np.zeros((1, 1))),
+                           2 * np.pi * np.asarray(freq_hz))
+    return H
+
+
+def time_methods(label, model, meths, sizes, quick):
+    rows = []
+    for N in sizes:
+        f = np.linspace(FMIN_HZ, FMAX_HZ, N)
+        t = {}
+        for name, (fn, _) in meths.items():
+            slow = name.startswith(("python-control", "direct"))
+            cost = N * (60e-6 if slow else 2e-6)
+            repeat = 3 if cost > 1.0 else 5 if cost > 0.1 else 9
+            if quick:
+                repeat = min(repeat, 3)
+            fn(f[:10])
+            t[name] = c.median_time(lambda fn=fn, f=f: fn(f), repeat, 0.0 if cost > 0.05
+                                    else 0.05)
+        ref_name = "python-control + slycot" if "python-control + slycot" in t \
+            else "python-control (numpy)"
+        for name, sec in t.items():
+            us = sec / N * 1e6
+            rows.append([label, f"{N:,}", name, f"{us:.3f}",
+                         f"{t['python-control (numpy)'] / sec:.1f}",
+                         f"{t[ref_name] / sec:.1f}" if ref_name != "python-control (numpy)"
+                         else "-"])
+        print(c.md_table(["model", "N", "method", "us / freq", "x ct(numpy)", "x ct+slycot"],
+                         rows[-len(t):]), flush=True)
+    return rows
+
+
+def fixed_cost(model, rigid):
+    """(construction on a fresh model copy, per-call overhead at N = 1), seconds."""
+    from ridelib.lumped import FrequencyResponse
+
+    def build():
+        return FrequencyResponse(model.replace(), c.INPUTS, allow_rigid_body=rigid)
+
+    t_build = c.median_time(build, 9, 0.05)
+    fr = build()
+    one = np.array([9.25])
+    t_call = c.median_time(lambda: fr(one), 9, 0.05)
+    return t_build, t_call
+
+
+def accuracy(label, model, rigid, meths):
+    f = c.reference_frequencies(model)
+    t0 = time.perf_counter()
+    ref = c.reference(model, c.INPUTS, f)
+    t_ref = time.perf_counter() - t0
+    # Independent check of the reference itself: the 2n x 2n state-space solve in mpmath.
+    chk = c.reference_state_space(model, c.INPUTS, f[[0, len(f) // 2, -1]])
+    ref_check = float(c.relative_error(chk, ref[[0, len(f) // 2, -1]]).max())
+    errs = {name: c.relative_error(fn(f), ref) for name, (fn, _) in meths.items()
+            if name != "ridelib, 1 BLAS thread"}
+    errs["plain modal (no deflation)"] = c.relative_error(plain_modal(model, f), ref)
+    from ridelib import driveline, vehicle
+
+    out_state = model.n_dof + (vehicle.BODY_DOF if rigid else driveline.WHEEL_DOF)
+    H = scipy_siso(model, f, out_state)
+    Href = ref[:, out_state, 0]
+    errs[f"scipy freqresp, SISO J2->state {out_state}"] = np.abs(H - Href) / np.abs(Href)
+    modes = model.modes().freq_hz
+    peaks = np.array(driveline.PAPER_FRF_PEAKS_HZ + (9.25,))
+    kinds = []
+    for x in f:
+        k = []
+        if np.min(np.abs(modes - x)) < 1e-5:
+            k.append("mode")
+        if np.min(np.abs(peaks - x)) < 1e-5:
+            k.append("paper peak")
+        kinds.append(", ".join(k))
+    return f, kinds, errs, t_ref, ref_check
+
+
+def run(quick: bool = False) -> str:
+    sizes = SIZES[:2] if quick else SIZES
+    print(c.stamp())
+    timing_rows, acc_md, fixed_rows, notes = [], [], [], []
+    for label, model, rigid in c.models():
+        fr, meths = methods(model, rigid)
+        notes.append(f"- {label}: ridelib route **{fr.route}**"
+                     + (f", {fr.deflated} poles deflated" if fr.deflated else "")
+                     + f"; eigenvector condition {fr.eigenvector_condition:.3g}, condition of "
+                     f"the transform used {fr.condition:.3g} (guard limit "
+                     f"{fr.MAX_CONDITION:.0e}).")
+        tb, tc = fixed_cost(model, rigid)
+        fixed_rows.append([label, f"{tb * 1e3:.2f}", f"{tc * 1e6:.1f}"])
+        f, kinds, errs, t_ref, ref_check = accuracy(label, model, rigid, meths)
+        names = list(errs)
+        summary = []
+        res = np.array([bool(k) for k in kinds])
+        for name in names:
+            e = errs[name]
+            summary.append([name, f"{e.max():.1e}", f"{f[e.argmax()]:.4g}",
+                            f"{e[res].max():.1e}", f"{np.median(e):.1e}",
+                            "yes" if e.max() <= 1e-9 else "**no**"])
+        per_f = [[f"{x:.5g}", k] + [f"{errs[n][i]:.1e}" for n in names]
+                 for i, (x, k) in enumerate(zip(f, kinds, strict=True))]
+        acc_md.append(
+            f"### Accuracy, {label}\n\n"
+            f"Reference: mpmath lu_solve, {c.REF_DPS} digits, at {f.size} frequencies "
+            f"({t_ref:.1f} s); cross-checked at 3 of them against the mpmath 2n x 2n "
+            f"state-space solve: max difference {ref_check:.1e}. Error = max over entries "
+            "of |G - G_ref| / max |G_ref| at that frequency (scipy: one SISO entry, relative "
+            "to itself).\n\n"
+            + c.md_table(["method", "max error", "at Hz", "max at modes/peaks", "median",
+                          "<= 1e-9"], summary)
+            + "\n\n<details><summary>per frequency</summary>\n\n"
+            + c.md_table(["Hz", "is", *names], per_f) + "\n\n</details>\n")
+        print(acc_md[-1], flush=True)
+        timing_rows += time_methods(label, model, meths, sizes, quick)
+    text = "\n".join([
+        "## Frequency response G(iw): 4 inputs (J2..J5), all states out",
+        "", c.stamp(), "",
+        f"Frequencies: N evenly spaced in {FMIN_HZ}-{FMAX_HZ} Hz. Median wall time of the "
+        "whole call (output allocated by the method); 'x ct' = python-control time / method "
+        "time in this run.", "",
+        *notes, "",
+        c.md_table(["model", "N", "method", "us / freq", "x ct(numpy)", "x ct+slycot"],
+                   timing_rows), "",
+        "Fixed cost of ridelib: construction of the evaluator on a fresh model copy "
+        "(balance, eigendecomposition, Schur deflation, residues) and one call at N = 1:", "",
+        c.md_table(["model", "construction (ms)", "call at N = 1 (us)"], fixed_rows), "",
+        *acc_md,
+    ])
+    return text
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="N <= 10 000, fewer repeats")
+    ap.add_argument("--no-write", action="store_true", help="print only")
+    args = ap.parse_args(argv)
+    text = run(args.quick)
+    if not args.no_write:
+        c.write_section("frequency_response", text)
+        print(f"wrote {c.RESULTS}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
