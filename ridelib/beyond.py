@@ -283,7 +283,7 @@ def sweep(ks_n_per_m, cs_ns_per_m, speed_kmh: float = ride.PAPER_SPEED_KMH,
     Parameters
     ----------
     ks_n_per_m, cs_ns_per_m : array_like
-        1-D grids of suspension stiffness (> 0) and passive damping (>= 0).
+        1-D grids of suspension stiffness and passive damping, both > 0.
     speed_kmh, road : float, str
         Operating point (paper: 80 km/h, average road).
     c_sky_ns_per_m : float
@@ -296,7 +296,10 @@ def sweep(ks_n_per_m, cs_ns_per_m, speed_kmh: float = ride.PAPER_SPEED_KMH,
     if ks.ndim != 1 or cs.ndim != 1:
         raise ValueError("ks_n_per_m and cs_ns_per_m must be 1-D grids")
     _checks.positive("ks_n_per_m", ks)
-    _checks.non_negative("cs_ns_per_m", cs)
+    # cs = 0 leaves the wheel hop undamped (the tyre has no damping, the skyhook acts on the
+    # body only): the RMS responses are infinite, and any finite number is a quadrature
+    # artefact.
+    _checks.positive("cs_ns_per_m", cs)
     _checks.non_negative("c_sky_ns_per_m", c_sky_ns_per_m)
     rc = road_mod.road_class(road)
     car = quarter_car.load() if car is None else car
