@@ -120,6 +120,11 @@ def machine() -> dict:
     """Cores, load, BLAS (and its kernel), versions."""
     import numpy
     import scipy
+    import scipy.linalg
+
+    # Load both BLAS builds (numpy's and scipy's) so threadpoolctl lists them.
+    numpy.ones((4, 4)) @ numpy.ones((4, 4))
+    scipy.linalg.solve(numpy.eye(4), numpy.ones(4))
 
     info = {"python": sys.version.split()[0], "platform": platform.platform(),
             "cpu": _cpu_model(), "cores (os.cpu_count)": os.cpu_count(),
@@ -140,7 +145,7 @@ def machine() -> dict:
     from threadpoolctl import threadpool_info
 
     for lib in threadpool_info():
-        key = f"BLAS ({lib.get('prefix')})"
+        key = f"BLAS ({Path(lib.get('filepath', '')).name})"
         info[key] = (f"{lib.get('internal_api')} {lib.get('version')}, kernel "
                      f"{lib.get('architecture')}, {lib.get('num_threads')} threads, "
                      f"{lib.get('threading_layer')}")

@@ -13,6 +13,7 @@ Run: ``.venv/bin/python benchmarks/frequency_response.py [--quick]``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from pathlib import Path
@@ -41,7 +42,6 @@ def _no_slycot(_x):
 def methods(model, rigid):
     """name -> (callable(freq_hz) -> G (N, p, m), note)."""
     import control as ct
-    from threadpoolctl import threadpool_limits
 
     from ridelib.lumped import FrequencyResponse, direct_response
 
@@ -51,11 +51,9 @@ def methods(model, rigid):
     route = fr.route + (f" ({fr.deflated} poles deflated)" if fr.deflated else "")
     out["ridelib"] = (fr, f"route {route}, default BLAS threads")
 
-    def one_thread(f):
-        with threadpool_limits(1, user_api="blas"):
-            return fr(f)
-
-    out["ridelib, 1 BLAS thread"] = (one_thread, "same evaluator under threadpool_limits(1)")
+    # The limit is entered once around the whole measurement (time_methods), not per call:
+    # entering threadpool_limits costs milliseconds.
+    out["ridelib, 1 BLAS thread"] = (fr, "same evaluator under threadpool_limits(1)")
     out["direct_response"] = (lambda f: direct_response(model, f, c.INPUTS, states),
                               "batched (K - w^2 M + iwC) X = R")
     sys_ct = _control_system(model, c.INPUTS)
@@ -96,6 +94,8 @@ def scipy_siso(model, freq_hz, output):
 
 
 def time_methods(label, model, meths, sizes, quick):
+    from threadpoolctl import threadpool_limits
+
     rows = []
     for N in sizes:
         f = np.linspace(FMIN_HZ, FMAX_HZ, N)
@@ -107,8 +107,11 @@ def time_methods(label, model, meths, sizes, quick):
             if quick:
                 repeat = min(repeat, 3)
             fn(f[:10])
-            t[name] = c.median_time(lambda fn=fn, f=f: fn(f), repeat, 0.0 if cost > 0.05
-                                    else 0.05)
+            ctx = threadpool_limits(1, user_api="blas") if "1 BLAS thread" in name \
+                else contextlib.nullcontext()
+            with ctx:
+                t[name] = c.median_time(lambda fn=fn, f=f: fn(f), repeat,
+                                        0.0 if cost > 0.05 else 0.05)
         ref_name = "python-control + slycot" if "python-control + slycot" in t \
             else "python-control (numpy)"
         for name, sec in t.items():

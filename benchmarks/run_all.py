@@ -1,0 +1,61 @@
+"""Run every benchmark and write benchmarks/results.md (``make bench``).
+
+The header (machine, BLAS, versions, date, load caveat) is rewritten; each benchmark
+script replaces its own section (see ``_common.write_section``).
+
+Run: ``.venv/bin/python benchmarks/run_all.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _common as c  # noqa: E402
+import frequency_response  # noqa: E402
+import latency  # noqa: E402
+
+
+def header(elapsed_s: float | None = None) -> str:
+    info = c.machine()
+    rows = [[k, v] for k, v in info.items()]
+    lines = [
+        "# ridelib benchmarks",
+        "",
+        "Written by `benchmarks/run_all.py` (`make bench`); each section by its own script "
+        "(`benchmarks/frequency_response.py`, `benchmarks/latency.py`). Speed is measured "
+        "here, never asserted in tests; accuracy is also tested in "
+        "`tests/test_frequency_response_accuracy.py`.",
+        "",
+        "**Load caveat:** the machine is shared (other engineers run notebooks, tests and "
+        "calibrations on the same 2 cores while these run): every time is a median of "
+        "repeated runs, the load average is given per section, and numbers can move by 2x "
+        "between runs. With two OpenBLAS threads on two busy cores a thread that loses its "
+        "core stalls the product for a scheduler slice (4 ms calls instead of 0.4 ms at "
+        "N = 1 000 were seen), so ridelib is also timed with BLAS limited to one thread.",
+        "",
+        c.md_table(["machine", ""], rows),
+    ]
+    if elapsed_s is not None:
+        lines += ["", f"All benchmarks took {elapsed_s:.0f} s."]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="smaller N, fewer moves")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    c.write_section("header", header())
+    c.write_section("frequency_response", frequency_response.run(args.quick))
+    c.write_section("latency", latency.run(6 if args.quick else 20))
+    c.write_section("header", header(time.perf_counter() - t0))
+    print(f"wrote {c.RESULTS}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
