@@ -388,6 +388,326 @@ def _summary() -> dict:
     }
 
 
+# -- helpers for the notebooks: mode reading, periodic steady state, time-domain check -----
+def rigid_motion(model: LumpedModel) -> np.ndarray:
+    """Displacement of every DOF when the chain moves rigidly with DOF 0 at 1 (rad or m).
+
+    Follows the springs from DOF 0: a spring across ``ca q_a + cb q_b`` is undeformed when
+    ``q_b = -(ca / cb) q_a`` -- a gear stage of ratio ``n`` gives ``q_b = q_a / n``, the
+    vehicle's tyre spring (``cb = -1/R``) ``x_u = R theta``. Dividing a mode shape by this
+    vector refers every DOF to the first shaft (engine speed), so a referred shape is flat
+    where the chain turns rigidly and steps across the compliant springs. DOFs not reached
+    through two-ended springs are NaN.
+    """
+    out = np.full(model.n_dof, np.nan)
+    out[0] = 1.0
+    todo = [0]
+    while todo:
+        i = todo.pop()
+        for s in model.springs:
+            if s.b is None:
+                continue
+            for here, there, c_here, c_there in ((s.a, s.b, s.ca, s.cb), (s.b, s.a, s.cb, s.ca)):
+                if here == i and np.isnan(out[there]):
+                    out[there] = -c_here / c_there * out[i]
+                    todo.append(there)
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class ModeEnergy:
+    """Where each mode keeps its energy (see :func:`mode_energy`).
+
+    ``kinetic`` (DOFs x modes) and ``strain`` (springs x modes) are fractions summing to 1
+    per mode; ``shapes`` are the displacement shapes referred to DOF 0 (:func:`rigid_motion`),
+    real part after normalising the largest entry to 1.
+    """
+
+    freq_hz: np.ndarray
+    damping_ratio: np.ndarray
+    kinetic: np.ndarray
+    strain: np.ndarray
+    shapes: np.ndarray
+    dof_names: tuple
+    spring_names: tuple
+
+    def dominant(self, j: int, what: str = "kinetic", count: int = 2) -> list[tuple[str, float]]:
+        """The ``count`` largest (name, fraction) of mode ``j`` in ``kinetic`` or ``strain``."""
+        _checks.one_of("what", what, ("kinetic", "strain"))
+        frac = getattr(self, what)[:, _checks.index("j", j, self.freq_hz.size)]
+        names = self.dof_names if what == "kinetic" else self.spring_names
+        order = np.argsort(frac)[::-1][:count]
+        return [(names[i], float(frac[i])) for i in order]
+
+
+def mode_energy(model: LumpedModel, n_modes: int = 5) -> ModeEnergy:
+    """Kinetic-energy share of each DOF and strain-energy share of each spring per mode.
+
+    For a mode shape ``phi`` (displacement part of the eigenvector) the time-averaged energies
+    are proportional to ``J_i |phi_i|^2`` (kinetic) and ``k_j |ca phi_a + cb phi_b|^2``
+    (strain); their shares name the inertias that move and the springs that deflect, which is
+    the physical reading of a mode (e.g. the shuffle: flywheel against half-shafts and tyres).
+    Independent of the coordinates (gear ratios), unlike the raw shapes.
+
+    Parameters
+    ----------
+    model : LumpedModel
+    n_modes : int
+        The lowest ``n_modes`` oscillatory modes (the five |G| peaks of Fig. 4(a) are the
+        lowest five of the calibrated driveline).
+    """
+    modes = model.modes()
+    _checks.in_range("n_modes", n_modes, 1, modes.freq_hz.size)
+    phi = np.asarray(modes.shapes[:, :n_modes], dtype=complex)
+    kin = np.diag(model.M)[:, None] * np.abs(phi) ** 2
+    strain = np.array([
+        s.k * np.abs(s.ca * phi[s.a] + (s.cb * phi[s.b] if s.b is not None else 0.0)) ** 2
+        for s in model.springs
+    ])
+    ref = phi / rigid_motion(model)[:, None]
+    ref = ref / ref[np.nanargmax(np.abs(ref), axis=0), np.arange(n_modes)]
+    return ModeEnergy(
+        modes.freq_hz[:n_modes], modes.damping_ratio[:n_modes],
+        kin / kin.sum(axis=0), strain / strain.sum(axis=0), ref.real,
+        tuple(model.dof_names), tuple(s.name for s in model.springs),
+    )
+
+
+def periodic_steady_state(model: LumpedModel, fs_hz: float, torque_nm,
+                          input_dofs=INPUT_DOFS) -> np.ndarray:
+    """The steady state of Eq. (5) when the torque record repeats for ever: (2n, N) states.
+
+    The record of length ``T`` is one period of a periodic input whose lines sit exactly on
+    the DFT bins ``k / T``; Eq. (7) with the rectangular-window DFT, ``Y_k = G(i 2 pi k / T)
+    U_k``, and the inverse DFT give the periodic response at the samples. It is the solution
+    the frequency-domain route describes -- the one that needs no initial state -- and
+    ``periodic_steady_state(...)[:, 0]`` is the initial state that starts a simulation on it.
+    (The DFT interpolates the samples band-limited, :func:`simulate` linearly; the
+    difference is a factor ``sinc^2(f / fs)``, 3e-4 at 100 Hz for 10 kHz samples.)
+    """
+    _checks.positive("fs_hz", fs_hz)
+    u = np.asarray(torque_nm, dtype=float)
+    if u.ndim != 2 or u.shape[0] != len(input_dofs):
+        raise ValueError(f"torque_nm must have shape ({len(input_dofs)}, N), got {u.shape}")
+    n_samples = u.shape[1]
+    freq = np.fft.rfftfreq(n_samples, 1.0 / fs_hz)
+    G = model.frf(list(input_dofs))(freq)                       # (F, 2n, m)
+    Y = np.einsum("fpi,if->pf", G, np.fft.rfft(u, axis=1))
+    return np.fft.irfft(Y, n=n_samples, axis=1)
+
+
+def free_response(model: LumpedModel, time_s, y0, outputs=None) -> np.ndarray:
+    """``exp(A t) y0``: the free vibration from state ``y0`` (Eq. 5 with u = 0).
+
+    By linearity this is exactly what a wrong initial state adds to a simulation: starting at
+    ``y0`` instead of on the steady state ``y_ss(0)`` adds ``free_response(t, y0 - y_ss(0))``.
+    Evaluated by the model's eigen-solution (balanced, conditioning-checked), in chunks.
+
+    Returns
+    -------
+    numpy.ndarray
+        (len(outputs), len(time_s)) states; ``outputs`` default all ``2n`` states.
+    """
+    t = np.asarray(time_s, dtype=float)
+    y0 = np.asarray(y0, dtype=float)
+    if y0.shape != (2 * model.n_dof,):
+        raise ValueError(f"y0 must have shape ({2 * model.n_dof},), got {y0.shape}")
+    outputs = list(range(2 * model.n_dof)) if outputs is None else [
+        _checks.index("outputs (state index)", o, 2 * model.n_dof) for o in outputs]
+    lam, V, Vinv, _ = model._eig
+    W = V[outputs, :] * (Vinv @ y0)[None, :]
+    out = np.empty((len(outputs), t.size))
+    for s in range(0, t.size, 20000):
+        out[:, s:s + 20000] = (W @ np.exp(lam[:, None] * t[None, s:s + 20000])).real
+    return out
+
+
+def line_bins(freq_hz, lines_hz) -> np.ndarray:
+    """Index of the bin nearest each line frequency (the flattop reads its amplitude there).
+
+    The nearest bin, not the largest one nearby: the flattop top is flat to 0.966 over
+    +-1 bin, so a steep ``|G|`` can tilt the maximum of ``G U_w`` onto a neighbour bin.
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    return np.array([int(np.argmin(np.abs(f - fl))) for fl in np.atleast_1d(lines_hz)])
+
+
+def excitation_lines_hz(rpm: float, fmax_hz: float = 200.0) -> np.ndarray:
+    """The engine's line frequencies ``k rpm / 120`` (k = 1, 2, ...) up to ``fmax_hz``.
+
+    A four-stroke engine repeats every two revolutions; with cylinder-to-cylinder
+    differences every half order shows (the paper: k x 8.3, 16.6, 24.9 Hz).
+    """
+    _checks.positive("rpm", rpm)
+    base = rpm / 120.0
+    return base * np.arange(1, int(fmax_hz / base) + 1)
+
+
+def peak_origin(peak_hz: float, rpm: float, resonances_hz, tol_hz: float = 1.0) -> str:
+    """Name what a spectral peak is: an engine line, a resonance, both or neither.
+
+    ``"line k"`` when within ``tol_hz`` of ``k rpm / 120``; ``"resonance f"`` when within
+    ``1.5 tol_hz`` of one of ``resonances_hz`` (e.g. the |G| peaks); joined by " + " when
+    both; ``"-"`` otherwise.
+    """
+    _checks.positive("rpm", rpm)
+    base = rpm / 120.0
+    k = max(int(round(peak_hz / base)), 1)
+    out = []
+    if abs(peak_hz - k * base) <= tol_hz:
+        out.append(f"line {k} ({k * base:.4g} Hz)")
+    res = np.asarray(resonances_hz, dtype=float)
+    if res.size and np.min(np.abs(res - peak_hz)) <= 1.5 * tol_hz:
+        out.append(f"resonance {res[np.argmin(np.abs(res - peak_hz))]:.4g} Hz")
+    return " + ".join(out) if out else "-"
+
+
+@dataclasses.dataclass(frozen=True)
+class TimeDomainCheck:
+    """Result of :func:`time_domain_check` (all spectra amplitude-scaled, flattop).
+
+    ``time_s``, ``simulated`` and ``steady`` are the full state histories (2n, N) of the
+    solve_ivp run from rest and of the periodic steady state; ``lines_hz`` the bins compared;
+    there, ``frequency_domain`` is |Z| of Eq. (7) (``G`` times the windowed input),
+    ``time_domain`` the |FFT| of the last record of the simulation and ``steady_windowed``
+    that of the same record of the exact periodic steady state (the windowed *output*);
+    ``run_time_s`` is the wall time of :func:`simulate`.
+    """
+
+    rpm: float
+    fs_hz: float
+    output: int
+    time_s: np.ndarray
+    simulated: np.ndarray
+    steady: np.ndarray
+    rtol: float
+    run_time_s: float
+    lines_hz: np.ndarray
+    frequency_domain: np.ndarray
+    time_domain: np.ndarray
+    steady_windowed: np.ndarray
+
+    @property
+    def relative_difference(self) -> np.ndarray:
+        """(time-domain - Eq. 7) / Eq. 7 at each line."""
+        return self.time_domain / self.frequency_domain - 1.0
+
+    @property
+    def transient_residue(self) -> np.ndarray:
+        """(time-domain - windowed steady state) / windowed steady state at each line."""
+        return self.time_domain / self.steady_windowed - 1.0
+
+
+def time_domain_check(model: LumpedModel | None = None, rpm: float = 3000.0, *,
+                      n_tiles: int = 3, n_lines: int = 4, rtol: float = 1e-4,
+                      output: int | None = None) -> TimeDomainCheck:
+    """The paper's argument, checked: Runge-Kutta from rest vs Eq. (7), at the lines.
+
+    The 2 s torque record at ``rpm`` is repeated ``n_tiles`` times and integrated from rest by
+    :func:`simulate` (solve_ivp DOP853, ``rtol``, ``atol = 1e-6 rtol``); the flattop
+    spectrum of the last record of ``output`` (default the wheel speed, state 28) is compared
+    with :func:`forced_response` at the first ``n_lines`` engine lines
+    (:func:`excitation_lines_hz`). The periodic steady state is returned too, so the
+    transient ``simulated - steady`` can be examined.
+    """
+    import time as _time
+
+    from . import engine
+
+    model = default_model() if model is None else model
+    _checks.in_range("n_tiles", n_tiles, 2, 20)
+    output = model.n_dof + WHEEL_DOF if output is None else _checks.index(
+        "output", output, 2 * model.n_dof)
+    exc = engine.excitation(rpm)
+    n_rec = exc.time_s.size
+    u = np.tile(exc.torque_nm, (1, n_tiles))
+    t = np.arange(u.shape[1]) / exc.fs_hz
+    t0 = _time.perf_counter()
+    y = simulate(model, t, u, rtol=rtol, atol=1e-6 * rtol)
+    run = _time.perf_counter() - t0
+    y_ss = np.tile(periodic_steady_state(model, exc.fs_hz, exc.torque_nm), (1, n_tiles))
+    resp = forced_response(model, rpm, [output])
+    freq, X, _ = spectra.windowed_fft(y[output, -n_rec:], exc.fs_hz, "flattop")
+    _, Xs, _ = spectra.windowed_fft(y_ss[output, -n_rec:], exc.fs_hz, "flattop")
+    if not np.allclose(freq[:resp.freq_hz.size], resp.freq_hz):
+        raise RuntimeError("time- and frequency-domain spectra have different bins")
+    bins = line_bins(resp.freq_hz, excitation_lines_hz(rpm)[:n_lines])
+    return TimeDomainCheck(
+        float(rpm), exc.fs_hz, output, t, y, y_ss, rtol, run, resp.freq_hz[bins],
+        np.abs(resp.Z[0, bins]), np.abs(X[bins]), np.abs(Xs[bins]),
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class InitialStateCost:
+    """Result of :func:`initial_state_cost`: errors of records starting at ``window_starts_s``.
+
+    ``line_error`` (windows x lines) is ``|X_w| / |X_w,ss| - 1`` at ``lines_hz`` (flattop
+    spectra of the record and of the steady state over the same record); ``rms_error``
+    (windows,) the RMS of the transient over the record relative to the steady RMS.
+    """
+
+    window_starts_s: np.ndarray
+    lines_hz: np.ndarray
+    line_error: np.ndarray
+    rms_error: np.ndarray
+
+
+def initial_state_cost(model: LumpedModel, rpm: float, y0, window_starts_s, *,
+                       n_lines: int = 4, output: int | None = None) -> InitialStateCost:
+    """What an initial state costs: the error of a 2 s record starting at each time.
+
+    The exact solution from ``y0`` under the repeated torque record is ``y_ss(t) +
+    exp(A t) (y0 - y_ss(0))`` (:func:`periodic_steady_state`, :func:`free_response`); the
+    transient is the second term. For each window start ``t_w`` the record ``[t_w, t_w + 2
+    s]`` of ``output`` (default the wheel speed) is compared with the steady state over the
+    same record: in its flattop spectrum at the first ``n_lines`` engine lines, and in RMS.
+    """
+    from . import engine
+
+    output = model.n_dof + WHEEL_DOF if output is None else _checks.index(
+        "output", output, 2 * model.n_dof)
+    exc = engine.excitation(rpm)
+    n_rec = exc.time_s.size
+    y_ss = periodic_steady_state(model, exc.fs_hz, exc.torque_nm)
+    y0 = np.asarray(y0, dtype=float)
+    starts = np.atleast_1d(np.asarray(window_starts_s, dtype=float))
+    _checks.non_negative("window_starts_s", starts)
+    freq = np.fft.rfftfreq(n_rec, 1.0 / exc.fs_hz)
+    bins = line_bins(freq, excitation_lines_hz(rpm)[:n_lines])
+    line_err = np.empty((starts.size, bins.size))
+    rms_err = np.empty(starts.size)
+    for i, tw in enumerate(starts):
+        idx = np.arange(n_rec) + int(round(tw * exc.fs_hz))
+        steady = y_ss[output, idx % n_rec]
+        trans = free_response(model, idx / exc.fs_hz, y0 - y_ss[:, 0], [output])[0]
+        _, X, _ = spectra.windowed_fft(steady + trans, exc.fs_hz, "flattop")
+        _, Xs, _ = spectra.windowed_fft(steady, exc.fs_hz, "flattop")
+        line_err[i] = np.abs(X[bins]) / np.abs(Xs[bins]) - 1.0
+        rms_err[i] = np.sqrt(np.mean(trans**2) / np.mean((steady - steady.mean()) ** 2))
+    return InitialStateCost(starts, freq[bins], line_err, rms_err)
+
+
+def decay_time_constant_s(time_s, x, t_start_s: float = 0.0) -> float:
+    """Time constant of an exponentially decaying oscillation, from its peaks.
+
+    Fits ``log |x|`` at the local maxima of ``|x|`` after ``t_start_s`` by a straight line;
+    returns ``-1 / slope``. Used on the transient ``simulated - steady`` of the wheel
+    rotation, where the lightly damped shuffle dominates once the faster modes have died.
+    """
+    t = np.asarray(time_s, dtype=float)
+    a = np.abs(np.asarray(x, dtype=float))
+    keep = t >= t_start_s
+    t, a = t[keep], a[keep]
+    pk = np.flatnonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:])) + 1
+    if pk.size < 3:
+        raise ValueError("decay_time_constant_s: fewer than 3 peaks after t_start_s")
+    slope = np.polyfit(t[pk], np.log(a[pk]), 1)[0]
+    if slope >= 0:
+        raise ValueError("decay_time_constant_s: the peaks do not decay")
+    return -1.0 / slope
+
+
 def main(argv=None) -> int:
     import argparse
 
