@@ -16,7 +16,8 @@ quantitative and judges the car with today's standard as well as the 1974 bounda
   for the passive car or with an ideal skyhook damper (``ridelib/symbolic/skyhook.py``);
   :func:`pareto_mask` and :func:`optimum` pick the trade-off;
 * :func:`body_mode_study` -- softer/stiffer springs: road comfort and the engine-driven
-  longitudinal transmission as the body mode moves.
+  longitudinal transmission as the body mode moves; :func:`damping_study` -- the damper's
+  compromise between the body resonance and the transmission at engine orders.
 
 Everything is in the frequency domain (transfer function x road PSD, Eq. (9)-(10)) except
 the time-domain check.
@@ -48,8 +49,11 @@ TRAVEL_RMS_MAX_M = 0.027
 #: springs would win every comfort comparison on paper (estimated; 1.0-1.5 Hz is usual).
 F_BODY_MIN_HZ = 1.0
 #: Sample rate (Hz) of the time-domain route: 10 x the 100 Hz band limit of Wk/Wd, so the
-#: prewarped bilinear filters are within 2 % of the analog ones up to 90 Hz.
+#: prewarped bilinear filters are within 0.7 % of the analog ones up to 50 Hz (2.2 % at 90).
 TIME_FS_HZ = 1000.0
+#: The ideal skyhook damping shown beside the passive sweep (N s/m): c_sky / (2 sqrt(ks ms))
+#: is about 0.5 on the paper's spring (a choice for the comparison, not a design value).
+SKYHOOK_DEMO_NS_PER_M = 5000.0
 
 
 # -- ISO 2631-1:1997 comfort of the paper's car -----------------------------------------------
@@ -73,7 +77,11 @@ def longitudinal_aw(rpm: float = ride.PAPER_RPM) -> float:
     by ``|Wd|^2`` and summed as a PSD (Parseval, as the 1/3-octave bands of Fig. 7(b)).
     """
     _checks.positive("rpm", rpm)
-    r = vehicle.body_response(float(rpm))
+    return _weighted_longitudinal(vehicle.body_response(float(rpm)))
+
+
+def _weighted_longitudinal(r) -> float:
+    """Wd-weighted RMS of a body fore-aft velocity response (``driveline.ForcedResponse``)."""
     accel = 2j * np.pi * r.freq_hz * r.Z[0]
     return iso97.weighted_rms_from_spectrum(r.freq_hz, accel, r.enbw_hz, "longitudinal")
 
@@ -451,8 +459,6 @@ def body_mode_study(scales=(0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0),
         model = vehicle.build_model(dataclasses.replace(
             vp, bush_stiffness=vp.bush_stiffness * s,
             bush_damping=vp.bush_damping * np.sqrt(s)))
-        r = vehicle.body_response(float(rpm), model)
-        accel = 2j * np.pi * r.freq_hz * r.Z[0]
         pt = sweep([c.ks_n_per_m], [c.cs_ns_per_m], speed_kmh, road)
         rows.append({
             "scale": float(s),
@@ -462,8 +468,8 @@ def body_mode_study(scales=(0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0),
             "travel_rms_m": float(pt.travel_rms_m[0, 0]),
             "transmissibility_at_engine": float(abs(h["body"] / h["wheel"])),
             "engine_freq_hz": f_eng,
-            "a_w_longitudinal_m_s2": iso97.weighted_rms_from_spectrum(
-                r.freq_hz, accel, r.enbw_hz, "longitudinal"),
+            "a_w_longitudinal_m_s2": _weighted_longitudinal(
+                vehicle.body_response(float(rpm), model)),
         })
     return rows
 
@@ -502,6 +508,9 @@ def damping_study(ratios=(0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0),
 
 @summary.section("beyond")
 def _summary() -> dict:
+    def point(o: Optimum) -> dict:
+        return {k: v for k, v in dataclasses.asdict(o).items() if k != "index"}
+
     c = comfort()
     s = default_sweep()
     opt = optimum(s)
@@ -514,7 +523,7 @@ def _summary() -> dict:
         "a_v_m_s2": c.a_v_m_s2,
         "comfort_label": c.label,
         "k_factors_comfort": list(iso97.k_factors("comfort")),
-        "paper_suspension": dataclasses.asdict(paper),
+        "paper_suspension": point(paper),
         "optimum_criterion": (
             f"minimum Wk-weighted a_w over the {s.ks_n_per_m.size} x {s.cs_ns_per_m.size} "
             f"(ks, cs) grid subject to RMS dynamic tyre load / static load <= "
@@ -522,12 +531,8 @@ def _summary() -> dict:
             f"body mode >= {F_BODY_MIN_HZ} Hz (static deflection <= 0.25 m)"),
         "pareto_optimum_ks_n_per_m": opt.ks_n_per_m,
         "pareto_optimum_cs_ns_per_m": opt.cs_ns_per_m,
-        "pareto_optimum": dataclasses.asdict(opt),
+        "pareto_optimum": point(opt),
         "skyhook_c_sky_ns_per_m": SKYHOOK_DEMO_NS_PER_M,
-        "skyhook_optimum": dataclasses.asdict(sky),
+        "skyhook_optimum": point(sky),
     }
 
-
-#: The ideal skyhook damping shown beside the passive sweep (N s/m): c_sky / (2 sqrt(ks ms))
-#: is about 0.5 on the paper's spring (a choice for the comparison, not a design value).
-SKYHOOK_DEMO_NS_PER_M = 5000.0

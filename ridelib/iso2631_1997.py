@@ -37,7 +37,7 @@ from ._io import data_path
 
 ISO_FILE = "iso2631_1997.toml"
 WEIGHTINGS = ("Wk", "Wd")
-#: Axis -> weighting for a seated person, seat surface (Table 1 of the standard).
+#: Axis -> principal weighting for a seated person, seat surface (comfort and health).
 AXIS_WEIGHTING = {"vertical": "Wk", "longitudinal": "Wd", "lateral": "Wd"}
 _AXIS_ALIASES = {"z": "vertical", "x": "longitudinal", "y": "lateral"}
 PURPOSES = ("comfort", "health")
@@ -47,7 +47,7 @@ PSD_GRID_HZ = np.geomspace(0.02, 1000.0, 6000)
 
 @dataclasses.dataclass(frozen=True)
 class Weighting:
-    """Corner frequencies (Hz) and quality factors of one weighting (Annex A, Table A.2).
+    """Corner frequencies (Hz) and quality factors of one weighting (Annex A).
 
     ``f5_hz``, ``q5``, ``f6_hz``, ``q6`` are ``None`` when the weighting has no upward step
     (Wd).

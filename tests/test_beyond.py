@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from ridelib import beyond, iso2631, quarter_car, spectra, summary
+from ridelib import beyond, iso2631, quarter_car, road, spectra, summary
 from ridelib import iso2631_1997 as iso97
 from ridelib._generated import skyhook as gen_skyhook
 
@@ -111,7 +111,7 @@ def test_sweep_with_skyhook_equals_its_own_loop_and_helps_comfort():
     for j, c in enumerate([1000.0, 2962.0]):
         acc = gen_skyhook.transfer_functions(2 * np.pi * f, car.ms_kg, car.mu_kg, 7.6779e4, c,
                                              4000.0, car.kt_n_per_m)[2]
-        psd = np.abs(acc) ** 2 * quarter_car.road.temporal_psd(f, 80.0, "average")
+        psd = np.abs(acc) ** 2 * road.temporal_psd(f, 80.0, "average")
         assert s.a_w_m_s2[0, j] == pytest.approx(
             iso97.weighted_rms_from_psd(f, psd, "vertical"), rel=1e-3)
     assert np.all(s.a_w_m_s2 < passive.a_w_m_s2)
