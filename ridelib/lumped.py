@@ -632,13 +632,22 @@ def _decompose(model: LumpedModel) -> _Decomposition:
     T11, T12, T22 = Tb[:c, :c], Tb[:c, c:], Tb[c:, c:]
     if sdim != c or np.any(np.tril(T11, -1) != 0):
         return plain
-    X = sla.solve_sylvester(T11, -T22, -T12)
+    # T11 X - X T22 = -T12 with T11 upper triangular, row by row from the bottom:
+    # X[a] (t_aa I - T22) = -T12[a] - sum_{l > a} t_al X[l]  (c small solves; the pencil
+    # t_aa I - T22 is regular because the flagged poles are not eigenvalues of T22).
+    X = np.zeros((c, T22.shape[0]))
+    eye = np.eye(T22.shape[0])
+    for a in range(c - 1, -1, -1):
+        rhs = -T12[a] - T11[a, a + 1:] @ X[a + 1:]
+        X[a] = np.linalg.solve((T11[a, a] * eye - T22).T, rhs)
     lam2, V2 = sla.eig(T22)
     Q1, Q2 = Q[:, :c], Q[:, c:]
     L2 = (Q1 @ X + Q2) @ V2
     Lb = np.concatenate([Q1, L2], axis=1)
     condition = float(np.linalg.cond(Lb))
-    R2 = sla.solve(V2, Q2.T)
+    # numpy's solve: scipy 1.17's solve took ~10 ms here with two BLAS threads on a busy
+    # machine (0.2 ms with one); numpy's takes 0.1 ms either way.
+    R2 = np.linalg.solve(V2, Q2.T)
     R1 = Q1.T - X @ Q2.T
     return _Decomposition(
         lam2, L2 * scale[:, None], R2 / scale[None, :], T11,
