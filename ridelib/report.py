@@ -50,9 +50,10 @@ PAPER_TITLE = (
 KERNEL_NAME = "python3"
 #: Per-cell execution limit (s): the slowest cell of the workbook is well below this.
 CELL_TIMEOUT_S = 300
-#: Resolution of the precomputed slider frames: a 7 x 4 in figure is then 560 x 320 px and
-#: about 20-40 kB as a 256-colour PNG, so ~40 frames cost about 1 MB per figure.
-FRAME_DPI = 80
+#: Resolution of the precomputed slider frames: the inline static figures' 100 dpi, so a frame
+#: looks like the figure above it; a 7 x 4 in frame is 700 x 400 px, about 25-50 kB as a
+#: 256-colour PNG, so ~40 frames cost 1-2 MB per figure.
+FRAME_DPI = 100
 #: Resolution of the stand-alone figure files ``figures/<name>.png``.
 FIGURE_DPI = 200
 #: Above this total size (bytes) the build warns: frames are too many or too large.
