@@ -27,20 +27,29 @@ def models():
             ("18-DOF vehicle (36 states)", vehicle.default_model(), True)]
 
 
-def reference(model, inputs, freq_hz, dps: int = REF_DPS) -> np.ndarray:
+def reference(model, inputs, freq_hz, dps: int = REF_DPS, perturb: float = 0.0,
+              seed: int = 0) -> np.ndarray:
     """G(iw) of every state at ``freq_hz`` in ``dps``-digit arithmetic (mpmath), (N, 2n, m).
 
     The model's float K, M, C, R are taken as exact; ``Z = K - w^2 M + i w C`` is solved by
     ``mpmath.lu_solve`` (X = Z^-1 R); the velocity states are ``i w X``. This is the same
     G as ``H (iwI - A)^-1 B`` with A formed exactly from those matrices (checked by
     :func:`reference_state_space`), without the rounding of ``A = -M^-1 K`` to floats.
+
+    ``perturb`` > 0 multiplies every entry of K, M, C by ``1 + perturb * u`` (u uniform in
+    [-1, 1], in mpmath, so not rounded away): with ``perturb = 2**-53`` the change of G is
+    what merely storing the model in double precision does -- no double-precision method
+    can be expected to do better than that.
     """
     import mpmath as mp
 
     n = model.n_dof
     R = model.input_matrix(inputs)
-    K, M, C = ([[mp.mpf(float(x)) for x in row] for row in Y] for Y in (model.K, model.M,
-                                                                       model.C))
+    rng = np.random.default_rng(seed)
+    with mp.workdps(dps):
+        K, M, C = ([[mp.mpf(float(x)) * (1 + mp.mpf(perturb) * mp.mpf(float(u)))
+                     for x, u in zip(row, rng.uniform(-1, 1, len(row)), strict=True)]
+                    for row in Y] for Y in (model.K, model.M, model.C))
     out = np.empty((len(freq_hz), 2 * n, R.shape[1]), dtype=complex)
     with mp.workdps(dps):
         for q, f in enumerate(freq_hz):
@@ -103,6 +112,12 @@ def reference_frequencies(model) -> np.ndarray:
 
 def median_time(fn, repeat: int, min_time: float = 0.0) -> float:
     """Median wall time of ``fn()`` over ``repeat`` runs (each run may loop to ``min_time``)."""
+    return statistics.median(run_times(fn, repeat, min_time))
+
+
+def run_times(fn, repeat: int, min_time: float = 0.0) -> list[float]:
+    """Wall time per call of ``fn()`` in each of ``repeat`` runs; a run loops until it has
+    lasted ``min_time`` and reports the mean of its calls."""
     times = []
     for _ in range(repeat):
         loops, t0 = 0, time.perf_counter()
@@ -113,7 +128,7 @@ def median_time(fn, repeat: int, min_time: float = 0.0) -> float:
             if dt >= min_time:
                 break
         times.append(dt / loops)
-    return statistics.median(times)
+    return times
 
 
 def machine() -> dict:
@@ -145,7 +160,8 @@ def machine() -> dict:
     from threadpoolctl import threadpool_info
 
     for lib in threadpool_info():
-        key = f"BLAS ({Path(lib.get('filepath', '')).name})"
+        fp = Path(lib.get('filepath', ''))
+        key = f"BLAS ({fp.parent.name}/{fp.name})"
         info[key] = (f"{lib.get('internal_api')} {lib.get('version')}, kernel "
                      f"{lib.get('architecture')}, {lib.get('num_threads')} threads, "
                      f"{lib.get('threading_layer')}")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -24,6 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common as c  # noqa: E402
 
 SIZES = (1_000, 10_000, 100_000)
+TIMING_HEADER = ["model", "N", "method", "us / freq (median)", "us / freq (min)",
+                 "x ct(numpy)", "x ct+slycot"]
 FMIN_HZ, FMAX_HZ = 0.1, 200.0
 
 
@@ -100,6 +103,7 @@ def time_methods(label, model, meths, sizes, quick):
     for N in sizes:
         f = np.linspace(FMIN_HZ, FMAX_HZ, N)
         t = {}
+        tmin = {}
         for name, (fn, _) in meths.items():
             slow = name.startswith(("python-control", "direct"))
             cost = N * (60e-6 if slow else 2e-6)
@@ -110,33 +114,41 @@ def time_methods(label, model, meths, sizes, quick):
             ctx = threadpool_limits(1, user_api="blas") if "1 BLAS thread" in name \
                 else contextlib.nullcontext()
             with ctx:
-                t[name] = c.median_time(lambda fn=fn, f=f: fn(f), repeat,
-                                        0.0 if cost > 0.05 else 0.05)
+                runs = c.run_times(lambda fn=fn, f=f: fn(f), repeat,
+                                   0.0 if cost > 0.05 else 0.05)
+            t[name], tmin[name] = statistics.median(runs), min(runs)
         ref_name = "python-control + slycot" if "python-control + slycot" in t \
             else "python-control (numpy)"
         for name, sec in t.items():
             us = sec / N * 1e6
-            rows.append([label, f"{N:,}", name, f"{us:.3f}",
+            rows.append([label, f"{N:,}", name, f"{us:.3f}", f"{tmin[name] / N * 1e6:.3f}",
                          f"{t['python-control (numpy)'] / sec:.1f}",
                          f"{t[ref_name] / sec:.1f}" if ref_name != "python-control (numpy)"
                          else "-"])
-        print(c.md_table(["model", "N", "method", "us / freq", "x ct(numpy)", "x ct+slycot"],
+        print(c.md_table(TIMING_HEADER,
                          rows[-len(t):]), flush=True)
     return rows
 
 
 def fixed_cost(model, rigid):
-    """(construction on a fresh model copy, per-call overhead at N = 1), seconds."""
+    """Seconds: construction on a fresh model copy (nothing cached: eigen/Schur work),
+    construction on a model already decomposed (other inputs/outputs), one call at N = 1."""
     from ridelib.lumped import FrequencyResponse
 
-    def build():
-        return FrequencyResponse(model.replace(), c.INPUTS, allow_rigid_body=rigid)
-
-    t_build = c.median_time(build, 9, 0.05)
-    fr = build()
+    copies = [model.replace() for _ in range(25)]
+    for cp in copies:               # the copy's M, K, C are the model's, not the evaluator's
+        _ = (cp.K, cp.M, cp.C)
+    cold = []
+    for cp in copies:
+        t0 = time.perf_counter()
+        FrequencyResponse(cp, c.INPUTS, allow_rigid_body=rigid)
+        cold.append(time.perf_counter() - t0)
+    warm = c.median_time(lambda: FrequencyResponse(model, c.INPUTS, allow_rigid_body=rigid),
+                         9, 0.05)
+    fr = FrequencyResponse(model, c.INPUTS, allow_rigid_body=rigid)
     one = np.array([9.25])
     t_call = c.median_time(lambda: fr(one), 9, 0.05)
-    return t_build, t_call
+    return float(np.median(cold)), warm, t_call
 
 
 def accuracy(label, model, rigid, meths):
@@ -149,6 +161,9 @@ def accuracy(label, model, rigid, meths):
     ref_check = float(c.relative_error(chk, ref[[0, len(f) // 2, -1]]).max())
     errs = {name: c.relative_error(fn(f), ref) for name, (fn, _) in meths.items()
             if name != "ridelib, 1 BLAS thread"}
+    # Not a method: how much G moves when K, M, C are perturbed at the double rounding level.
+    errs["data sensitivity (K, M, C x (1 +- 2^-53))"] = c.relative_error(
+        c.reference(model, c.INPUTS, f, perturb=2.0**-53), ref)
     errs["plain modal (no deflation)"] = c.relative_error(plain_modal(model, f), ref)
     from ridelib import driveline, vehicle
 
@@ -180,8 +195,8 @@ def run(quick: bool = False) -> str:
                      + f"; eigenvector condition {fr.eigenvector_condition:.3g}, condition of "
                      f"the transform used {fr.condition:.3g} (guard limit "
                      f"{fr.MAX_CONDITION:.0e}).")
-        tb, tc = fixed_cost(model, rigid)
-        fixed_rows.append([label, f"{tb * 1e3:.2f}", f"{tc * 1e6:.1f}"])
+        tb, tw, tc = fixed_cost(model, rigid)
+        fixed_rows.append([label, f"{tb * 1e3:.2f}", f"{tw * 1e3:.2f}", f"{tc * 1e6:.1f}"])
         f, kinds, errs, t_ref, ref_check = accuracy(label, model, rigid, meths)
         names = list(errs)
         summary = []
@@ -190,7 +205,8 @@ def run(quick: bool = False) -> str:
             e = errs[name]
             summary.append([name, f"{e.max():.1e}", f"{f[e.argmax()]:.4g}",
                             f"{e[res].max():.1e}", f"{np.median(e):.1e}",
-                            "yes" if e.max() <= 1e-9 else "**no**"])
+                            "n/a (not a method)" if name.startswith("data sensitivity")
+                            else "yes" if e.max() <= 1e-9 else "**no**"])
         per_f = [[f"{x:.5g}", k] + [f"{errs[n][i]:.1e}" for n in names]
                  for i, (x, k) in enumerate(zip(f, kinds, strict=True))]
         acc_md.append(
@@ -209,15 +225,19 @@ def run(quick: bool = False) -> str:
     text = "\n".join([
         "## Frequency response G(iw): 4 inputs (J2..J5), all states out",
         "", c.stamp(), "",
-        f"Frequencies: N evenly spaced in {FMIN_HZ}-{FMAX_HZ} Hz. Median wall time of the "
-        "whole call (output allocated by the method); 'x ct' = python-control time / method "
-        "time in this run.", "",
+        f"Frequencies: N evenly spaced in {FMIN_HZ}-{FMAX_HZ} Hz. Wall time of the whole "
+        "call (output allocated by the method), median and minimum over the repeats (the "
+        "minimum is the least disturbed by the other users of the machine); 'x ct' = "
+        "python-control median / method median in this run.", "",
         *notes, "",
-        c.md_table(["model", "N", "method", "us / freq", "x ct(numpy)", "x ct+slycot"],
+        c.md_table(TIMING_HEADER,
                    timing_rows), "",
         "Fixed cost of ridelib: construction of the evaluator on a fresh model copy "
-        "(balance, eigendecomposition, Schur deflation, residues) and one call at N = 1:", "",
-        c.md_table(["model", "construction (ms)", "call at N = 1 (us)"], fixed_rows), "",
+        "(balance, eigendecomposition, guard, Schur deflation, residues; median of 25), on "
+        "a model whose decomposition is cached (a second evaluator, other inputs/outputs), "
+        "and one call at N = 1 (the per-call overhead):", "",
+        c.md_table(["model", "construction, fresh model (ms)", "construction, cached (ms)",
+                    "call at N = 1 (us)"], fixed_rows), "",
         *acc_md,
     ])
     return text

@@ -4,10 +4,10 @@ For each figure in ``ridelib.widgets.registry()`` that has sliders, 20 slider mo
 changes one slider to a value not visited before in that phase, cycling through the
 sliders), timing per move:
 
-(a) data: the figure's ``draw(axes, **values)`` with ``unittest.mock.MagicMock`` axes --
-    everything the draw computes (physics calls, caches, array work), no matplotlib
-    artists. The mock calls themselves are counted and their overhead is included, so this
-    is an upper bound on the data time. Target <= 20 ms.
+(a) data: the figure's ``draw(axes, **values)`` with stub axes (:class:`NullAxes`, or
+    ``unittest.mock.MagicMock`` where a draw needs more) -- everything the draw computes
+    (physics calls, caches, array work), no matplotlib artists. The stub calls are counted
+    and their small overhead is included, so this is an upper bound. Target <= 20 ms.
 (b) data + redraw: ``ridelib.widgets.render(name, **values)`` (new Agg figure, draw) plus
     ``fig.canvas.draw()``. Target <= 150 ms.
 
@@ -98,24 +98,67 @@ def moves(spec, count, offset):
     return out
 
 
+class NullAxes:
+    """A do-nothing stand-in for a matplotlib Axes: every attribute is callable and returns
+    the same object, so a draw function runs its computations and no artist is made.
+
+    Much cheaper than ``unittest.mock.MagicMock`` (whose child mocks cost ~0.1 ms each);
+    ``calls`` counts the calls made on it."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def __getattr__(self, name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return self
+
+    def __call__(self, *args, **kwargs):
+        self.calls += 1
+        return self
+
+    def __iter__(self):
+        return iter(())
+
+    def __getitem__(self, key):
+        return self
+
+    def __len__(self):
+        return 0
+
+
+def stub_axes(spec):
+    """NullAxes if the draw accepts them, else MagicMock axes; (factory, name)."""
+    start = {k: s.value for k, s in spec.sliders.items()}
+    try:
+        spec.draw([NullAxes() for _ in range(spec.ncols)], **start)
+        return (lambda: [NullAxes() for _ in range(spec.ncols)]), "NullAxes"
+    except Exception:  # noqa: BLE001 - any failure means the draw needs a richer stub
+        return (lambda: [mock.MagicMock() for _ in range(spec.ncols)]), "MagicMock"
+
+
+def _ncalls(axes):
+    return sum(a.calls if isinstance(a, NullAxes) else len(a.mock_calls) for a in axes)
+
+
 def time_data(spec, values_list):
     """Per-move times (s) of draw() on mock axes, the number of mock calls per draw, and
     whether each move's combination of values was new in this phase."""
     clear_ridelib_caches()
+    make, kind = stub_axes(spec)                                           # also warms up
     start = {k: s.value for k, s in spec.sliders.items()}
-    spec.draw([mock.MagicMock() for _ in range(spec.ncols)], **start)     # warm-up
     seen = {tuple(start.items())}
     times, calls, new = [], [], []
     for values in values_list:
-        axes = [mock.MagicMock() for _ in range(spec.ncols)]
+        axes = make()
         t0 = time.perf_counter()
         spec.draw(axes, **values)
         times.append(time.perf_counter() - t0)
-        calls.append(sum(len(a.mock_calls) for a in axes))
+        calls.append(_ncalls(axes))
         key = tuple(values.items())
         new.append(key not in seen)
         seen.add(key)
-    return times, calls, new
+    return times, calls, new, kind
 
 
 def dominant_call(spec, values):
@@ -125,7 +168,7 @@ def dominant_call(spec, values):
     import cProfile
     import pstats
 
-    axes = [mock.MagicMock() for _ in range(spec.ncols)]
+    axes = stub_axes(spec)[0]()
     prof = cProfile.Profile()
     prof.runcall(spec.draw, axes, **values)
     st = pstats.Stats(prof)
@@ -228,8 +271,15 @@ def run(n_moves: int = 20) -> str:
         if not spec.sliders:
             static.append(name)
             continue
-        a, calls, new = time_data(spec, moves(spec, n_moves, 0))
-        b = time_redraw(name, spec, moves(spec, n_moves, n_moves))
+        try:
+            a, calls, new, kind = time_data(spec, moves(spec, n_moves, 0))
+            b = time_redraw(name, spec, moves(spec, n_moves, n_moves))
+        except Exception as exc:  # noqa: BLE001 - figures are being written while we run
+            msg = f"draw failed: {type(exc).__name__}: {exc}"[:120]
+            misses.append(f"{name} {msg}")
+            rows.append([name, spec.notebook, ", ".join(spec.sliders), msg] + ["-"] * 8)
+            print(c.md_table(HEADER, rows[-1:]), flush=True)
+            continue
         ma, mb = 1e3 * statistics.median(a), 1e3 * statistics.median(b)
         a_new = [t for t, nw in zip(a, new, strict=True) if nw]
         dom = dominant_call(spec, moves(spec, 2 * n_moves + 1, 0)[-1])
@@ -242,7 +292,7 @@ def run(n_moves: int = 20) -> str:
                      f"{1e3 * statistics.median(a_new):.1f} ({len(a_new)})" if a_new else "-",
                      f"{1e3 * max(a):.1f}", "yes" if ok_a else "**no**", f"{mb:.0f}",
                      f"{1e3 * max(b):.0f}", "yes" if ok_b else "**no**",
-                     f"{statistics.median(calls):.0f}", dom])
+                     f"{statistics.median(calls):.0f} ({kind})", dom])
         print(c.md_table(HEADER, rows[-1:]), flush=True)
     t_imp, sympy_loaded, n_mods, heavy = import_time()
     t_all, sympy_all, mods_all = import_all_time()
@@ -267,10 +317,11 @@ def run(n_moves: int = 20) -> str:
         "phase; (a) and (b) use different values. The last column profiles one more move to "
         "new values (cProfile, caches as left by the phases) and names the ridelib function "
         "outside ridelib.plotting with the largest cumulative time.", "",
-        "- **(a) data** = the figure's `draw(axes, **values)` on `unittest.mock.MagicMock` "
-        "axes: all the computation the draw does (physics, caches, array work) without "
-        "matplotlib artists; includes the mock calls' own overhead (`mock calls` column), so "
-        f"it is an upper bound. Target <= {DATA_TARGET_MS:g} ms.",
+        "- **(a) data** = the figure's `draw(axes, **values)` on stub axes (`NullAxes`: every "
+        "attribute a no-op returning itself, ~1 us a call; `unittest.mock.MagicMock` where a "
+        "draw needs more): all the computation the draw does (physics, caches, array work), "
+        "no matplotlib artists. The stub's own calls are included (`stub calls` column), so "
+        f"it is a slight upper bound. Target <= {DATA_TARGET_MS:g} ms.",
         "- **(b) data + redraw** = `ridelib.widgets.render(name, **values)` (new figure on the "
         f"Agg backend) + `fig.canvas.draw()`. Target <= {REDRAW_TARGET_MS:g} ms.", "",
         c.md_table(HEADER, rows), "",
@@ -293,7 +344,7 @@ def run(n_moves: int = 20) -> str:
 
 HEADER = ["figure", "notebook", "sliders", "(a) data median ms", "(a) new values: median (n)",
           "(a) max ms", "<= 20 ms", "(b) +redraw median ms", "(b) max ms", "<= 150 ms",
-          "mock calls", "dominant ridelib call on a move (share)"]
+          "stub calls", "dominant ridelib call on a move (share)"]
 
 
 def main(argv=None) -> int:

@@ -402,9 +402,12 @@ class Modes:
 class FrequencyResponse:
     """Evaluator of ``G(iw)`` for fixed inputs and outputs (see :meth:`LumpedModel.frf`).
 
-    The slider-independent work (eigendecomposition, residue matrix) is done once here;
-    each call costs one complex ``(N x q) @ (q x p*m)`` product, ``q = 2n`` basis functions
-    (plus one per coupled pair of a deflated cluster, see Notes).
+    The slider-independent work (eigendecomposition, residue matrix) is done once here
+    (and the decomposition is cached per model); each call costs one complex
+    ``(N x q) @ (q x p*m)`` product, ``q = 2n`` basis functions (plus one per coupled pair of
+    a deflated cluster, see Notes). When the outputs are laid out ``[x_a, x_b, ..., xdot_a,
+    xdot_b, ...]`` (e.g. all states, the default) only the displacement half is a product;
+    the velocity half is ``iw`` times it.
 
     Attributes
     ----------
