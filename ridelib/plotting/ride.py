@@ -84,7 +84,11 @@ def draw_fig7a(axes):
     return f"undamped natural frequencies {f_body:.3f} Hz (body), {f_wheel:.2f} Hz (wheel)"
 
 
-def plot_assessment(ax, a: ride.Assessment):
+#: y-range of Fig. 7(b) (m/s^2): the boundaries and every grid frame's vertical curve.
+Y_LIMITS_M_S2 = (1e-3, 40.0)
+
+
+def plot_assessment(ax, a: ride.Assessment, longitudinal_label="longitudinal, body"):
     """Fig. 7(b): body RMS per 1/3-octave band and the ISO boundaries, log-log."""
     fc = a.band_centres_hz
     ax.loglog(fc, a.vertical_rms_m_s2, "-o", ms=3, color=COLOURS[0], label="vertical, body")
@@ -92,21 +96,29 @@ def plot_assessment(ax, a: ride.Assessment):
               label=f"vertical, ISO FDP {a.exposure}")
     if a.longitudinal_rms_m_s2 is not None:
         ax.loglog(fc, a.longitudinal_rms_m_s2, "--o", ms=3, color=COLOURS[1],
-                  label="longitudinal, body")
+                  label=longitudinal_label)
     else:
         ax.text(0.02, 0.03, ride.NOT_AVAILABLE, transform=ax.transAxes, color=COLOURS[1])
     ax.loglog(fc, a.longitudinal_boundary_m_s2, "--", lw=2, color=COLOURS[1], alpha=0.45,
               label=f"longitudinal, ISO FDP {a.exposure}")
     ex = a.vertical_exceeds
-    ax.plot(fc[ex], a.vertical_rms_m_s2[ex], "o", mfc="none", mec="k", ms=8,
-            label="exceeds")
     lex = a.longitudinal_exceeds
+    if ex.any():
+        ax.plot(fc[ex], a.vertical_rms_m_s2[ex], "o", mfc="none", mec="k", ms=8,
+                label="exceeds")
     if lex is not None and lex.any():
-        ax.plot(fc[lex], a.longitudinal_rms_m_s2[lex], "o", mfc="none", mec="k", ms=8)
+        ax.plot(fc[lex], a.longitudinal_rms_m_s2[lex], "o", mfc="none", mec="k", ms=8,
+                label=None if ex.any() else "exceeds")
+    # Fixed limits, so that slider frames can be compared by eye.
     decorate(ax, title=f"Fig. 7(b): {a.speed_kmh:g} km/h, {a.road} road "
                        f"(Sg(n0) = {a.road_sg_n0_m3 * 1e6:g}e-6 m^2/(cycles/m))",
              xlabel="1/3-octave band centre (Hz)", ylabel="RMS acceleration (m/s$^2$)",
-             xlim=(0.9, 90))
+             xlim=(0.9, 90), ylim=Y_LIMITS_M_S2)
+    shown = [a.vertical_rms_m_s2] + ([] if a.longitudinal_rms_m_s2 is None
+                                     else [a.longitudinal_rms_m_s2])
+    if min(float(np.min(c)) for c in shown) < Y_LIMITS_M_S2[0]:
+        ax.text(0.98, 0.03, f"values below {Y_LIMITS_M_S2[0]:g} m/s$^2$ off scale",
+                transform=ax.transAxes, ha="right", fontsize=8, color="0.4")
     ax.legend(fontsize=8, loc="upper left", ncols=2)
     return ax
 
@@ -126,5 +138,38 @@ def draw_fig7b(axes, speed_kmh=ride.PAPER_SPEED_KMH, road=ride.PAPER_ROAD,
                exposure=ride.PAPER_EXPOSURE):
     """Fig. 7(b) for one speed, road class and exposure time; returns the verdict."""
     a = ride.paper_assessment(speed_kmh, road, exposure)
-    plot_assessment(axes[0], a)
+    plot_assessment(axes[0], a, f"longitudinal, body (18-DOF, {ride.PAPER_RPM:g} rpm)")
     return a.verdict
+
+
+def plot_road_psd(ax, freq_hz, curves: dict, estimate=None, *, speed_kmh=None):
+    """Temporal road PSDs (Eq. (9)), one line per class, optionally a profile's estimate.
+
+    ``curves`` maps a label to PSD values on ``freq_hz``; ``estimate`` is ``(freq, psd,
+    label)`` of a PSD estimated from a random profile.
+    """
+    for i, (label, s) in enumerate(curves.items()):
+        ax.loglog(freq_hz, s, color=COLOURS[i % len(COLOURS)], label=label)
+    if estimate is not None:
+        f, p, label = estimate
+        ax.loglog(f, p, ".", ms=2, color="0.4", label=label)
+    title = "Eq. (9): road PSD under the tyre"
+    if speed_kmh is not None:
+        title += f" at {speed_kmh:g} km/h"
+    decorate(ax, title=title, xlabel="frequency (Hz)", ylabel="$S_y$ (m$^2$/Hz)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_transfer(ax, freq_hz, transfer: dict, keys=("body_acceleration",), f_marks=()):
+    """Magnitudes of quarter-car transfer functions (dict from ``quarter_car``)."""
+    for i, k in enumerate(keys):
+        unit = quarter_car.OUTPUT_UNITS[k]
+        ax.loglog(freq_hz, np.abs(transfer[k]), color=COLOURS[i % len(COLOURS)],
+                  label=f"{k.replace('_', ' ')} ({unit})")
+    for f in f_marks:
+        ax.axvline(f, color="0.5", lw=0.8, ls=":")
+    decorate(ax, title="Quarter car: road displacement -> responses",
+             xlabel="frequency (Hz)", ylabel="|H|")
+    ax.legend(fontsize=8)
+    return ax
