@@ -161,3 +161,16 @@ def test_guard_falls_back_to_direct_for_nearly_defective_modes():
     assert err.max() <= TOL, err
     # A well-separated version of the same model stays modal.
     assert _nearly_defective_oscillators(split=0.5).frf([0, 1]).route == "modal"
+
+
+def test_states_no_input_reaches_are_exactly_zero_on_the_modal_route():
+    """Engine torques never reach the vehicle's vertical DOFs (the rolling-resistance
+    coupling is one-way): G is exactly 0 there, not modal rounding noise."""
+    model = vehicle.default_model()
+    n = model.n_dof
+    vertical = [vehicle.ZU, vehicle.ZB, n + vehicle.ZU, n + vehicle.ZB]
+    frf = model.frf_rigid(INPUTS)
+    assert frf.route == "modal"
+    G = frf(np.array([0.5, 9.25, 60.0]))
+    assert np.all(G[:, vertical, :] == 0)
+    assert np.all(np.abs(G[:, n + vehicle.XB, :]) > 0)
