@@ -870,6 +870,52 @@ def numbers(rpm: float) -> dict:
     }
 
 
+def formula_comparison(rpm: float) -> dict:
+    """Engine torques at ``rpm`` from the exact slider crank and from Eq. (3)/(4) of the paper.
+
+    Returns
+    -------
+    dict
+        ``{"exact": numbers, "paper": numbers}`` with the keys of :func:`numbers` except the
+        pressure, computed from the same pressure record.
+    """
+    ct_ex = torques(rpm)
+    ct_pa = cylinder_torques(trace(rpm), ct_ex.fs_hz, formula="paper")
+    out = {}
+    for key, ct in (("exact", ct_ex), ("paper", ct_pa)):
+        out[key] = {
+            "mean_torque_nm": float(ct.mean_nm().sum()),
+            "gas_torque_peak_nm": float(ct.gas_nm.sum(axis=0).max()),
+            "inertia_torque_peak_nm": float(np.abs(ct.inertia_nm.sum(axis=0)).max()),
+        }
+    return out
+
+
+def torque_spectrum(rpm: float, which: str = "total") -> tuple[np.ndarray, np.ndarray]:
+    """Flat-top amplitude spectrum of the engine torque at ``rpm``: (freq_hz, amplitude_nm).
+
+    ``which`` is ``"total"`` (sum of the four total torques, mean removed) or ``"cyl1"``
+    (T_f,1). Uses :func:`ridelib.spectra.windowed_fft` over the whole 2 s record.
+    """
+    from . import spectra
+
+    _checks.one_of("which", which, ("total", "cyl1"))
+    ex = excitation(rpm)
+    x = ex.total_torque_nm - ex.total_torque_nm.mean() if which == "total" else ex.torque_nm[0]
+    f, X, _ = spectra.windowed_fft(x, ex.fs_hz, "flattop")
+    return f, np.abs(X)
+
+
+def order_amplitudes(rpm: float, orders, which: str = "total") -> np.ndarray:
+    """Spectrum amplitude (N m) at engine orders ``orders`` (frequency = order * rpm/60).
+
+    Half orders (0.5, 1.5, ...) are the lines at k * rpm/120 of the paper (k odd).
+    """
+    f, amp = torque_spectrum(rpm, which)
+    freq = np.asarray(orders, float) * rpm / 60.0
+    return amp[np.argmin(np.abs(f[None, :] - freq[:, None]), axis=1)]
+
+
 @summary.section("engine")
 def _summary() -> dict:
     g = geometry()

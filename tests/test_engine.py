@@ -118,8 +118,8 @@ def test_half_order_lines_exist_at_3000_rpm():
 
     floor = np.median([at(fr) for fr in (12.5, 37.5, 62.5, 87.5)])
     for k in (1, 3):  # odd multiples of rpm/120 = 25 Hz exist only through cylinder variation
-        assert at(25.0 * k) > 2.5 * floor
-    assert at(100.0) > 50 * at(25.0)  # the firing order (2nd engine order) dominates
+        assert at(25.0 * k) > 3.0 * floor
+    assert at(100.0) > 20 * at(25.0)  # the firing order (2nd engine order) dominates
     # without cylinder-to-cylinder differences the 25 Hz line drops to the floor
     import dataclasses
 

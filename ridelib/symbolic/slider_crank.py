@@ -125,3 +125,18 @@ def generated() -> list[Function]:
         Function("cylinder_dvolume", [theta, r, l, area], dvolume_dtheta,
                  "dV/dtheta (m^3/rad) of the cylinder volume."),
     ]
+
+
+def as_harmonics(expr):
+    """``expr`` with products of sines and cosines rewritten as single harmonics."""
+    from sympy.simplify.fu import TR8
+
+    return sp.expand(TR8(sp.expand(expr)))
+
+
+def pretty(expr):
+    """``expr`` with the code symbols renamed for display (theta, r, l, F_g, m_r, omega)."""
+    names = {theta: sp.Symbol("theta"), r: sp.Symbol("r"), l: sp.Symbol("l"),
+             lam: sp.Symbol("lambda"), omega: sp.Symbol("omega"), force: sp.Symbol("F_g"),
+             m_r: sp.Symbol("m_r"), area: sp.Symbol("A_p"), v_clear: sp.Symbol("V_c")}
+    return expr.subs(names)
