@@ -94,6 +94,7 @@ def test_longitudinal_from_vehicle_absent(monkeypatch):
 
 
 def test_longitudinal_from_vehicle_present(monkeypatch):
+    widgets.registry()  # import every figure module with the real ridelib.vehicle first
     fake = types.ModuleType("ridelib.vehicle")
     seen = []
 
