@@ -261,3 +261,26 @@ def test_loader_rejects_broken_files(tmp_path, kind, match):
     with pytest.raises(ValueError, match=match) as info:
         engine.load_pressure_trace(path)
     assert str(path) in str(info.value)
+
+
+# ------------------------------------------------------------------ slider figures
+def test_slider_figures_are_registered_and_draw():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ridelib import widgets
+
+    for name in ("fig2", "fig3a", "fig3b"):
+        spec = widgets.get(name)
+        assert spec.notebook == "02_engine_torque"
+        assert list(spec.report_grid["rpm"]) == list(range(1000, 3001, 250))
+        fig, status = widgets.render(name, rpm=3000)
+        assert "3000 rpm" in status
+        assert fig.axes[0].lines  # something was drawn
+        plt.close(fig)
+    fig, status = widgets.render("fig3b", rpm=2000)
+    mean = engine.numbers(2000)["mean_torque_nm"]
+    assert f"mean {mean:.1f} N m" in status
+    plt.close(fig)
