@@ -77,7 +77,7 @@ def exposure_label(exposure) -> str:
         for lab in labels:
             if key in (lab, lab.replace(" ", "")):
                 return lab
-    elif not isinstance(exposure, bool):
+    if not isinstance(exposure, bool):  # hours, as a number or a numeric string
         try:
             h = float(exposure)
         except (TypeError, ValueError):

@@ -57,6 +57,7 @@ def test_exposure_spellings():
     assert iso2631.exposure_label(24) == "24 h"
     assert iso2631.exposure_label(" 2.5 H ") == "2.5 h"
     assert iso2631.exposure_label(1 / 60) == "1 min"
+    assert iso2631.exposure_label("16") == "16 h"
 
 
 def test_subset_of_bands():
