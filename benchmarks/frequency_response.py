@@ -25,6 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common as c  # noqa: E402
 
 SIZES = (1_000, 10_000, 100_000)
+#: Filled by run(): numbers for run_all's headline section.
+MEASURED: dict = {"timing": {}, "accuracy": {}, "fixed": {}, "route": {}, "low_f": {}}
 TIMING_HEADER = ["model", "N", "method", "us / freq (median)", "us / freq (min)",
                  "x ct(numpy)", "x ct+slycot"]
 FMIN_HZ, FMAX_HZ = 0.1, 200.0
@@ -117,6 +119,7 @@ def time_methods(label, model, meths, sizes, quick):
                 runs = c.run_times(lambda fn=fn, f=f: fn(f), repeat,
                                    0.0 if cost > 0.05 else 0.05)
             t[name], tmin[name] = statistics.median(runs), min(runs)
+            MEASURED["timing"][label, N, name] = (t[name] / N * 1e6, tmin[name] / N * 1e6)
         ref_name = "python-control + slycot" if "python-control + slycot" in t \
             else "python-control (numpy)"
         for name, sec in t.items():
@@ -197,12 +200,17 @@ def run(quick: bool = False) -> str:
                      f"{fr.MAX_CONDITION:.0e}).")
         tb, tw, tc = fixed_cost(model, rigid)
         fixed_rows.append([label, f"{tb * 1e3:.2f}", f"{tw * 1e3:.2f}", f"{tc * 1e6:.1f}"])
+        MEASURED["fixed"][label] = (tb, tw, tc)
+        MEASURED["route"][label] = (fr.route, fr.deflated, fr.eigenvector_condition,
+                                    fr.condition)
         f, kinds, errs, t_ref, ref_check = accuracy(label, model, rigid, meths)
         names = list(errs)
         summary = []
         res = np.array([bool(k) for k in kinds])
         for name in names:
             e = errs[name]
+            MEASURED["accuracy"][label, name] = (float(e.max()), float(f[e.argmax()]),
+                                                 float(e[f >= FMIN_HZ].max()))
             summary.append([name, f"{e.max():.1e}", f"{f[e.argmax()]:.4g}",
                             f"{e[res].max():.1e}", f"{np.median(e):.1e}",
                             "n/a (not a method)" if name.startswith("data sensitivity")

@@ -39,6 +39,8 @@ matplotlib.use("Agg")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common as c  # noqa: E402
 
+#: Filled by run(): for run_all's headline section.
+MEASURED: dict = {}
 DATA_TARGET_MS = 20.0
 REDRAW_TARGET_MS = 150.0
 IMPORT_TARGET_S = 0.5
@@ -305,6 +307,9 @@ def run(n_moves: int = 20) -> str:
         misses.append("importing the ridelib submodules imports sympy")
     if t_sum > SUMMARY_TARGET_S or not sum_ok:
         misses.append(f"python -m ridelib summary {t_sum:.1f} s (exit code {rc})")
+    MEASURED.update(misses=misses, figures=len(rows), static=static, import_s=t_imp,
+                    sympy=sympy_loaded or sympy_all, import_all_s=t_all, summary_s=t_sum,
+                    summary_ok=sum_ok)
     heavy_md = "\n".join(f"  - {us / 1e3:.1f} ms cumulative: `{mod.strip()}`" for us, mod in heavy)
     text = "\n".join([
         "## Interactive latency (benchmarks/latency.py)", "", c.stamp(), "",

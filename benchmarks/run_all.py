@@ -44,6 +44,43 @@ def header(elapsed_s: float | None = None) -> str:
     return "\n".join(lines)
 
 
+def headline() -> str:
+    """The targets of the issue, each with what this run measured."""
+    fr, lat = frequency_response.MEASURED, latency.MEASURED
+    lines = ["## Headline (this run)", ""]
+    for label, (route, defl, econd, cond) in fr["route"].items():
+        big = [N for (lb, N, _m) in fr["timing"] if lb == label and N >= 10_000]
+        parts = []
+        for N in sorted(set(big)):
+            d = fr["timing"][label, N, "ridelib"]
+            one = fr["timing"][label, N, "ridelib, 1 BLAS thread"]
+            ctn = fr["timing"][label, N, "python-control (numpy)"][0]
+            cts = fr["timing"].get((label, N, "python-control + slycot"), (float("nan"),))[0]
+            parts.append(
+                f"N = {N:,}: {d[0]:.2f} us/freq (min {d[1]:.2f}) with default BLAS threads, "
+                f"{one[0]:.2f} us (min {one[1]:.2f}) with one; python-control {ctn:.1f} us "
+                f"(numpy) / {cts:.1f} us (slycot) -> x{ctn / d[0]:.0f} / x{cts / d[0]:.0f} "
+                f"(default), x{ctn / one[0]:.0f} / x{cts / one[0]:.0f} (one thread)")
+        acc = fr["accuracy"].get((label, "ridelib"))
+        tb, tw, tc = fr["fixed"][label]
+        lines.append(
+            f"- **{label}**: route {route}" + (f" ({defl} poles deflated)" if defl else "")
+            + f", eigenvector condition {econd:.2g} -> transform condition {cond:.2g}. "
+            + "; ".join(parts)
+            + f". Fixed cost: {tc * 1e6:.0f} us per call, construction {tb * 1e3:.1f} ms "
+            f"(fresh model) / {tw * 1e3:.2f} ms (cached decomposition). "
+            + (f"Accuracy vs mpmath: max {acc[0]:.1e} (at {acc[1]:g} Hz), max {acc[2]:.1e} "
+               f"over {frequency_response.FMIN_HZ}-200 Hz." if acc else ""))
+    if lat:
+        lines.append(
+            f"- **Latency**: {lat['figures']} slider figures timed; `import ridelib` "
+            f"{lat['import_s'] * 1e3:.0f} ms, with every submodule "
+            f"{lat['import_all_s'] * 1e3:.0f} ms, sympy imported: {lat['sympy']}; "
+            f"`python -m ridelib summary` {lat['summary_s']:.1f} s. Missed: "
+            + ("; ".join(lat["misses"]) if lat["misses"] else "none") + ".")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="smaller N, fewer moves")
@@ -52,7 +89,7 @@ def main(argv=None) -> int:
     c.write_section("header", header())
     c.write_section("frequency_response", frequency_response.run(args.quick))
     c.write_section("latency", latency.run(6 if args.quick else 20))
-    c.write_section("header", header(time.perf_counter() - t0))
+    c.write_section("header", header(time.perf_counter() - t0) + "\n\n" + headline())
     print(f"wrote {c.RESULTS}")
     return 0
 
