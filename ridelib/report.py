@@ -764,9 +764,11 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
     out.parent.mkdir(parents=True, exist_ok=True)
     old_state = {} if force else _read_state(out)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.build-", dir=out.parent))
+    tmp.chmod(0o755)  # mkdtemp's 0700 would make the published folder private
     try:
         print(f"== summary -> {out / 'summary.json'}", flush=True)
         doc = summary.write(tmp / "summary.json", sections, verbose=True)
+        (tmp / "summary.json").chmod(0o644)
 
         digest = _code_and_data_digest()
         state = {"schema": BUILD_SCHEMA, "notebooks": {}}

@@ -46,6 +46,7 @@ def test_report_files_and_log(synthetic_report):
     assert re.search(r"02_beta\.ipynb: executed in [\d.]+ s", log)
     assert re.search(r"total [\d.]+ s", log)
     assert not list(out.parent.glob(".reports.*")), "scratch folders left behind"
+    assert out.stat().st_mode & 0o777 == 0o755 and (out / "summary.json").stat().st_mode & 0o4
     total = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
     assert total < 3e6  # two tiny notebooks: the lab CSS (~0.25 MB/page) dominates
 
@@ -69,6 +70,19 @@ def test_external_references_detects_cdn_tags():
             "<img src='http://x/y.png'><script type=\"module\">import(\"https://m.js\")</script>")
     assert len(report.external_references(page)) == 4
     assert report.external_references('<a href="https://doi.org/x">paper</a>') == []
+
+
+REPO_REPORT = Path(__file__).resolve().parent.parent / "reports"
+
+
+@pytest.mark.skipif(not (REPO_REPORT / "index.html").is_file(), reason="no reports/ built yet")
+def test_repo_report_size_and_offline():
+    """The report of ``make report``: under the 20 MB budget, nothing from a network."""
+    total = sum(p.stat().st_size for p in REPO_REPORT.rglob("*") if p.is_file()
+                and "screenshots" not in p.parts)
+    assert total < 20e6, f"reports/ holds {total / 1e6:.1f} MB"
+    for page in REPO_REPORT.glob("*.html"):
+        assert report.external_references(page.read_text(encoding="utf-8")) == [], page.name
 
 
 def test_notebook_page_content(synthetic_report):

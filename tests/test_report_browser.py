@@ -94,8 +94,12 @@ def _frames_state(page, k: int) -> dict:
         k)
 
 
-def check_page(browser, page_path: Path, shots: Path) -> dict:
-    """Open one page and run every check; return what was seen (for extra assertions)."""
+def check_page(browser, page_path: Path, shots: Path, *, every_position=True) -> dict:
+    """Open one page and run every check; return what was seen (for extra assertions).
+
+    Each slider is moved through every position (``every_position``) or, to keep big reports
+    quick, to its ends and next to its start.
+    """
     page, errors, network = _open(browser, page_path)
     try:
         assert not network, f"{page_path.name} made network requests: {network}"
@@ -110,7 +114,10 @@ def check_page(browser, page_path: Path, shots: Path) -> dict:
             for j in range(sliders.count()):
                 if before["max"][j] == 0:
                     continue
-                for pos in range(before["max"][j] + 1):
+                start, top = before["at"][j], before["max"][j]
+                positions = (range(top + 1) if every_position
+                             else sorted({0, top, max(start - 1, 0), min(start + 1, top)}))
+                for pos in positions:
                     sliders.nth(j).fill(str(pos))
                     now = _frames_state(page, k)
                     srcs.add(now["src"])
@@ -170,4 +177,4 @@ def test_repo_report_in_browser(browser, page_path):
     """The pages of ``reports/`` (after ``make report``), if built."""
     if page_path is None:
         pytest.skip(f"no {REPO_REPORT}/index.html: run `make report` first")
-    check_page(browser, page_path, REPO_REPORT / "screenshots")
+    check_page(browser, page_path, REPO_REPORT / "screenshots", every_position=False)
