@@ -247,8 +247,45 @@ def run(quick: bool = False) -> str:
         c.md_table(["model", "construction, fresh model (ms)", "construction, cached (ms)",
                     "call at N = 1 (us)"], fixed_rows), "",
         *acc_md,
+        NOTES.format(slycot="installed (by hand, from its wheel; not in environment.txt)"
+                     if c.has_slycot() else "not installed: its row is absent"),
     ])
     return text
+
+
+NOTES = """### How to read the accuracy tables
+
+- **Routes.** ridelib's modal route balances A, diagonalises it once and evaluates
+  `sum_k HV_k WB_k / (iw - lambda_k)` as one product per chunk of frequencies. Its guard
+  is the 2-norm condition number of the similarity transform used (limit 1e6). The
+  18-DOF vehicle's free body, held only by the linearised drag, gives the pole pair 0 and
+  -c_d/m = -0.013 rad/s whose eigenvectors are nearly parallel (individual eigenvalue
+  condition numbers ~5e5, whole eigenvector matrix ~3e6), so the plain guard sent it to
+  the slow direct solve. Now poles with an individual condition number above 1e4 that
+  are real (at most 4) are deflated: an ordered real Schur form puts them in an upper
+  triangular block T11, a Sylvester equation decouples it from the rest, which is
+  diagonalised; the block's resolvent is evaluated exactly by back substitution (basis
+  functions `r_a`, `t_ab r_a r_b`). The transform's condition drops to ~5e4, the vehicle
+  stays modal, and it is 10-100x more accurate than the plain modal expansion at most
+  frequencies (table rows 'ridelib' vs 'plain modal'). Nearly defective *oscillatory*
+  modes are not deflated: the guard sends them to the direct solve (tested).
+- **The lowest frequency (0.02 Hz, below the paper's 0.1-200 Hz).** There every method's
+  error, and the 'data sensitivity' row, are ~1e-9: the x_b response is ~1/(w^2 m + i w
+  c_d) next to stiffness entries ~1e6, so perturbing K, M, C by one rounding unit already
+  changes G by that much. No double-precision method can resolve the model better than
+  the model's own storage there; from 0.1 Hz up the data sensitivity is <= ~2e-10 and
+  ridelib stays well below it.
+- **python-control + slycot** (`tb05ad`, Hessenberg form) is ~3e-8 relative everywhere
+  on these models; python-control's numpy fallback solves `(sI - A) X = B` per
+  frequency and is as accurate as the batched direct solve. slycot is {slycot}.
+- **scipy.signal.freqresp** takes one input and one output, converts the state space to
+  zeros/poles/gain and loses accuracy with frequency (up to O(1) relative error at 200 Hz
+  on the vehicle): it is shown for one SISO entry, relative to that entry.
+- **Threads.** On this 2-core shared machine two OpenBLAS threads lose to one whenever
+  the other core is busy (a call waits a scheduler slice for its second thread): compare
+  the 'ridelib' and 'ridelib, 1 BLAS thread' rows. Set `OPENBLAS_NUM_THREADS=1` (or use
+  `threadpoolctl.threadpool_limits(1)`) when the machine is shared.
+"""
 
 
 def main(argv=None) -> int:
