@@ -266,8 +266,9 @@ NOTES = """### How to read the accuracy tables
   triangular block T11, a Sylvester equation decouples it from the rest, which is
   diagonalised; the block's resolvent is evaluated exactly by back substitution (basis
   functions `r_a`, `t_ab r_a r_b`). The transform's condition drops to ~5e4, the vehicle
-  stays modal, and it is 10-100x more accurate than the plain modal expansion at most
-  frequencies (table rows 'ridelib' vs 'plain modal'). Nearly defective *oscillatory*
+  stays modal, and it is more accurate than the plain modal expansion at nearly every
+  frequency, by up to two orders of magnitude above 100 Hz (rows 'ridelib' and 'plain
+  modal' of the per-frequency table). Nearly defective *oscillatory*
   modes are not deflated: the guard sends them to the direct solve (tested).
 - **The lowest frequency (0.02 Hz, below the paper's 0.1-200 Hz).** There every method's
   error, and the 'data sensitivity' row, are ~1e-9: the x_b response is ~1/(w^2 m + i w
@@ -275,7 +276,7 @@ NOTES = """### How to read the accuracy tables
   changes G by that much. No double-precision method can resolve the model better than
   the model's own storage there; from 0.1 Hz up the data sensitivity is <= ~2e-10 and
   ridelib stays well below it.
-- **python-control + slycot** (`tb05ad`, Hessenberg form) is ~3e-8 relative everywhere
+- **python-control + slycot** (`tb05ad`, Hessenberg form) is 1e-8 to 1e-7 relative
   on these models; python-control's numpy fallback solves `(sI - A) X = B` per
   frequency and is as accurate as the batched direct solve. slycot is {slycot}.
 - **scipy.signal.freqresp** takes one input and one output, converts the state space to
