@@ -632,6 +632,20 @@ def _cell(v) -> str:
     return html.escape("" if v is None else str(v))
 
 
+def _status_class(status) -> str:
+    """CSS class of a claim status: reproduced, partly, differs, calibrated or other."""
+    s = str(status or "").lower()
+    if s.startswith("partly") or s.startswith("partial"):
+        return "partly"
+    if "not reproduced" in s or s.split()[:1] in (["differs"], ["fail"], ["mismatch"]):
+        return "differs"
+    if s in ("reproduced", "match", "pass", "matches"):
+        return "reproduced"
+    if s.startswith("calibrated"):
+        return "calibrated"
+    return "other"
+
+
 def _git_describe() -> str:
     try:
         sha = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
@@ -667,7 +681,7 @@ def index_page(pages, figures: dict, doc: dict, built: dict) -> str:
     claims = _claims(doc)
     if claims:
         rows = "".join(
-            f'<tr class="st-{_cell(r.get("status")).lower()}"><td>{_cell(r.get("id"))}</td>'
+            f'<tr class="st-{_status_class(r.get("status"))}"><td>{_cell(r.get("id"))}</td>'
             f'<td>{_cell(r.get("paper"))}</td><td>{_cell(r.get("ours"))}</td>'
             f'<td>{_cell(r.get("status"))}</td><td>{_cell(r.get("note"))}</td></tr>'
             for r in claims)
@@ -689,10 +703,10 @@ th, td {{ border-bottom: 1px solid #ddd; padding: 0.25rem 0.6rem; text-align: le
           vertical-align: top; }}
 th {{ background: #f4f4f4; }}
 img.thumb {{ height: 60px; }}
-tr.st-reproduced td:nth-child(4), tr.st-match td:nth-child(4), tr.st-pass td:nth-child(4)
-  {{ color: #1a7f37; font-weight: bold; }}
-tr.st-differs td:nth-child(4), tr.st-fail td:nth-child(4), tr.st-mismatch td:nth-child(4)
-  {{ color: #b42318; font-weight: bold; }}
+tr.st-reproduced td:nth-child(4) {{ color: #1a7f37; font-weight: bold; }}
+tr.st-partly td:nth-child(4) {{ color: #9a6700; font-weight: bold; }}
+tr.st-differs td:nth-child(4) {{ color: #b42318; font-weight: bold; }}
+tr.st-calibrated td:nth-child(4) {{ color: #0550ae; }}
 .meta {{ color: #666; font-size: 13px; }}
 </style></head>
 <body>

@@ -177,6 +177,10 @@ def test_claims_table():
     assert [td.get_text() for td in rows[0].find_all("td")] == [
         "shuffle_hz", "3.996", "4.001", "reproduced", "within 0.2 %"]
     assert rows[1]["class"] == ["st-differs"]
+    assert rows[0]["class"] == ["st-reproduced"]
+    assert [report._status_class(x) for x in ("partly reproduced", "calibrated", None,
+                                              "not reproduced", "discrepancy in the paper")] \
+        == ["partly", "calibrated", "other", "differs", "other"]
     assert "road <class> A" in rows[1].get_text()  # escaped, not markup
     assert report._claims({}) == [] and report._claims({"claims": {"n": 3}}) == []
     assert "No <code>claims</code>" in report.index_page([], {}, {}, {})
