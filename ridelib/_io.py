@@ -28,6 +28,12 @@ def _refuse_data_dir(path: Path, overwrite_data: bool) -> None:
         )
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write_bytes(path, payload: bytes, *, overwrite_data: bool = False) -> Path:
     """Write ``payload`` to ``path`` through a temporary file in the same folder and a rename.
 
@@ -47,6 +53,7 @@ def atomic_write_bytes(path, payload: bytes, *, overwrite_data: bool = False) ->
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(payload)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give what open() would
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

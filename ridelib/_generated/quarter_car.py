@@ -1,6 +1,6 @@
 """Generated from ridelib/symbolic/quarter_car.py by `python -m ridelib.symbolic`.
 
-Do not edit: change the derivation and regenerate. tests/test_generated.py checks
+Do not edit: change the derivation and regenerate. tests/test_foundation.py checks
 that this file matches the derivation.
 """
 

@@ -2,7 +2,7 @@
 
 Numeric modules never import this package: they import the code generated from it into
 ``ridelib/_generated/``. ``python -m ridelib.symbolic`` regenerates that code;
-``tests/test_generated.py`` fails when the generated files are out of date.
+``tests/test_foundation.py`` fails when the generated files are out of date.
 
 Submodules
 ----------

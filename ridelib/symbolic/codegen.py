@@ -85,7 +85,7 @@ def render_module(name: str) -> str:
     mod = importlib.import_module(f"ridelib.symbolic.{name}")
     header = (
         f'"""Generated from ridelib/symbolic/{name}.py by `python -m ridelib.symbolic`.\n\n'
-        "Do not edit: change the derivation and regenerate. tests/test_generated.py checks\n"
+        "Do not edit: change the derivation and regenerate. tests/test_foundation.py checks\n"
         'that this file matches the derivation.\n"""\n\n'
         "import numpy\n"
         "from numpy import *  # noqa: F403 - printed expressions use bare numpy names\n\n"
