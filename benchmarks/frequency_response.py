@@ -104,21 +104,27 @@ def time_methods(label, model, meths, sizes, quick):
     rows = []
     for N in sizes:
         f = np.linspace(FMIN_HZ, FMAX_HZ, N)
-        t = {}
-        tmin = {}
+        t, tmin, plan = {}, {}, {}
         for name, (fn, _) in meths.items():
             slow = name.startswith(("python-control", "direct"))
             cost = N * (60e-6 if slow else 2e-6)
-            repeat = 3 if cost > 1.0 else 5 if cost > 0.1 else 9
-            if quick:
-                repeat = min(repeat, 3)
+            repeat = 3 if cost > 1.0 else 5 if cost > 0.1 else 11
+            plan[name] = (fn, min(repeat, 3) if quick else repeat,
+                          0.0 if cost > 0.05 else 0.05)
             fn(f[:10])
-            ctx = threadpool_limits(1, user_api="blas") if "1 BLAS thread" in name \
-                else contextlib.nullcontext()
-            with ctx:
-                runs = c.run_times(lambda fn=fn, f=f: fn(f), repeat,
-                                   0.0 if cost > 0.05 else 0.05)
-            t[name], tmin[name] = statistics.median(runs), min(runs)
+        # Round robin over the methods, so a burst of load from the machine's other users
+        # hits them alike and the ratios stay meaningful.
+        runs = {name: [] for name in plan}
+        for r in range(max(p[1] for p in plan.values())):
+            for name, (fn, repeat, min_time) in plan.items():
+                if r >= repeat:
+                    continue
+                ctx = threadpool_limits(1, user_api="blas") if "1 BLAS thread" in name \
+                    else contextlib.nullcontext()
+                with ctx:
+                    runs[name] += c.run_times(lambda fn=fn, f=f: fn(f), 1, min_time)
+        for name, rr in runs.items():
+            t[name], tmin[name] = statistics.median(rr), min(rr)
             MEASURED["timing"][label, N, name] = (t[name] / N * 1e6, tmin[name] / N * 1e6)
         ref_name = "python-control + slycot" if "python-control + slycot" in t \
             else "python-control (numpy)"
@@ -235,8 +241,9 @@ def run(quick: bool = False) -> str:
         "", c.stamp(), "",
         f"Frequencies: N evenly spaced in {FMIN_HZ}-{FMAX_HZ} Hz. Wall time of the whole "
         "call (output allocated by the method), median and minimum over the repeats (the "
-        "minimum is the least disturbed by the other users of the machine); 'x ct' = "
-        "python-control median / method median in this run.", "",
+        "minimum is the least disturbed by the other users of the machine; repeats run "
+        "round robin over the methods, 11 for fast runs, 3 for runs over a second); "
+        "'x ct' = python-control median / method median in this run.", "",
         *notes, "",
         c.md_table(TIMING_HEADER,
                    timing_rows), "",
