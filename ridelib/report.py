@@ -108,12 +108,14 @@ def input_hash(notebook, code_digest: str | None = None) -> str:
 # --------------------------------------------------------------------------- execution
 
 
-def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True):
+def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True,
+            started=None):
     """Execute notebook ``path`` top to bottom in a fresh kernel; return the notebook node.
 
     The kernel runs in the notebook's folder. Any failure (an exception in a cell, a cell
     timeout, a dead kernel) raises :class:`NotebookError` naming the notebook, the cell index
-    (0-based, as in ``nb.cells``) and the exception's last line.
+    (0-based, as in ``nb.cells``) and the exception's last line. ``started(kernel_manager)``,
+    if given, is called once the kernel runs (the report uses it to stop a build early).
     """
     import nbformat
     from nbclient import NotebookClient
@@ -128,6 +130,10 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
     def on_cell_start(cell, cell_index):
         current["index"] = cell_index
 
+    def on_notebook_start(notebook):
+        if started is not None:
+            started(client.km)
+
     client = NotebookClient(
         nb,
         timeout=timeout,
@@ -135,6 +141,7 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
         resources={"metadata": {"path": str(path.parent.resolve())}},
         record_timing=record_timing,
         on_cell_start=on_cell_start,
+        on_notebook_start=on_notebook_start,
         # the kernel's own log (e.g. "running over TCP without encryption" on every start) is
         # noise here: cell errors arrive as messages and are reported below
         extra_arguments=["--IPKernelApp.log_level=CRITICAL"],
@@ -742,6 +749,64 @@ def _read_state(out: Path) -> dict:
     return state if state.get("schema") == BUILD_SCHEMA else {}
 
 
+class _Runner:
+    """Executes notebooks one after another in a worker thread.
+
+    The kernels are separate processes, so while one runs the main thread draws slider frames
+    on the other core. :meth:`abort` stops a failed build quickly: it kills the running kernel
+    (one this runner started) and cancels the notebooks still queued.
+    """
+
+    def __init__(self):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ridelib-notebook")
+        self._km = None
+        self._stop = False
+
+    def submit(self, label: str, path: Path):
+        return self._pool.submit(self._run, label, path)
+
+    def _run(self, label, path):
+        if self._stop:
+            raise NotebookError(f"{path.name}: not run (build stopped)")
+        print(f"{label} {path.name}: executing ...", flush=True)
+        t0 = time.perf_counter()
+        nb = execute(path, started=self._started)
+        return nb, time.perf_counter() - t0
+
+    def _started(self, km):
+        self._km = km
+        if self._stop:
+            raise NotebookError("build stopped")
+
+    def abort(self):
+        self._stop = True
+        proc = getattr(getattr(self._km, "provisioner", None), "process", None)
+        if proc is not None and proc.poll() is None:
+            proc.kill()
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def close(self):
+        self._pool.shutdown(wait=True)
+
+
+def _raise_first_failure(futures) -> None:
+    for fut in futures:
+        if fut.done() and not fut.cancelled() and fut.exception() is not None:
+            raise fut.exception()
+
+
+def _figures_needed(path: Path, stem: str, registry: dict) -> list[str]:
+    """Slider figures a notebook's page shows: the ones its cells ``show`` and its own."""
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    shown = [n for c in nb.cells if c.cell_type == "code" for n in _SHOW_CALL.findall(c.source)]
+    mine = [n for n, spec in registry.items() if spec.notebook == stem]
+    return list(dict.fromkeys(n for n in shown + mine if n in registry))
+
+
 def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=None,
           figures=None) -> Path:
     """Build the offline report into ``out`` (see the module docstring); return ``out``.
@@ -786,46 +851,82 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
 
         digest = _code_and_data_digest()
         state = {"schema": BUILD_SCHEMA, "notebooks": {}}
-        pages, built, frames_cache = [], {}, {}
-        print(f"== {len(nb_paths)} notebook(s) from {nb_paths[0].parent if nb_paths else '-'}",
-              flush=True)
+        built, frames_cache = {}, {}
+        n = len(nb_paths)
+        print(f"== {n} notebook(s) from {nb_paths[0].parent if nb_paths else '-'}", flush=True)
+        plan = []
         for i, path in enumerate(nb_paths, 1):
-            stem, page_name = path.stem, f"{path.stem}.html"
-            h = input_hash(path, digest)
-            prev = old_state.get("notebooks", {}).get(stem, {})
-            if prev.get("hash") == h and (out / page_name).is_file():
-                shutil.copy2(out / page_name, tmp / page_name)
-                title = prev.get("title", stem)
-                state["notebooks"][stem] = prev
-                built[stem] = "reused (unchanged)"
-                print(f"[{i}/{len(nb_paths)}] {path.name}: unchanged, skipped "
-                      f"(reusing {page_name})", flush=True)
-            else:
-                print(f"[{i}/{len(nb_paths)}] {path.name}: executing ...", flush=True)
+            item = {"label": f"[{i}/{n}]", "path": path, "stem": path.stem,
+                    "page": f"{path.stem}.html", "hash": input_hash(path, digest)}
+            prev = old_state.get("notebooks", {}).get(path.stem, {})
+            item["reuse"] = prev if (prev.get("hash") == item["hash"]
+                                     and (out / item["page"]).is_file()) else None
+            plan.append(item)
+        (tmp / "figures").mkdir()
+        runner = _Runner()
+        try:
+            futures = {it["stem"]: runner.submit(it["label"], it["path"])
+                       for it in plan if it["reuse"] is None}
+            needed = {it["stem"]: _figures_needed(it["path"], it["stem"], registry)
+                      for it in plan if it["reuse"] is None}
+            # drawing work for the main thread while the kernels run, in the order needed
+            jobs = [("frames", f) for fs in needed.values() for f in fs]
+            jobs += [("file", f) for f in fig_names]
+            t_files = 0.0
+
+            def do_job():
+                nonlocal t_files
+                kind, name = jobs.pop(0)
+                if kind == "frames":
+                    _frames(frames_cache, name)
+                else:
+                    t0 = time.perf_counter()
+                    write_figure_files([name], tmp / "figures")
+                    t_files += time.perf_counter() - t0
+
+            pages = []
+            for it in plan:
+                stem, page_name = it["stem"], it["page"]
+                if it["reuse"] is not None:
+                    shutil.copy2(out / page_name, tmp / page_name)
+                    state["notebooks"][stem] = it["reuse"]
+                    built[stem] = "reused (unchanged)"
+                    pages.append((page_name, it["reuse"].get("title", stem), stem))
+                    print(f"{it['label']} {it['path'].name}: unchanged, skipped "
+                          f"(reusing {page_name})", flush=True)
+                    continue
+                fut = futures[stem]
+                while jobs and (not fut.done() or any(f not in frames_cache
+                                                      for f in needed[stem])):
+                    _raise_first_failure(futures.values())
+                    do_job()
+                nb, t_exec = fut.result()
                 t0 = time.perf_counter()
-                nb = execute(path)
-                t_exec = time.perf_counter() - t0
-                mine = [n for n, s in registry.items() if s.notebook == stem]
+                mine = [f for f, spec in registry.items() if spec.notebook == stem]
                 page = export_page(nb, stem, frames=frames_cache, registered=mine)
                 (tmp / page_name).write_text(page, encoding="utf-8")
                 title = _title(nb, stem)
-                state["notebooks"][stem] = {"hash": h, "title": title,
+                state["notebooks"][stem] = {"hash": it["hash"], "title": title,
                                             "execute_s": round(t_exec, 2)}
                 built[stem] = f"executed in {t_exec:.1f} s"
-                print(f"      {path.name}: executed in {t_exec:.1f} s, page "
-                      f"{(tmp / page_name).stat().st_size / 1e6:.2f} MB "
-                      f"({time.perf_counter() - t0:.1f} s with export)", flush=True)
-            pages.append((page_name, title, stem))
+                pages.append((page_name, title, stem))
+                print(f"      {it['path'].name}: executed in {t_exec:.1f} s; page "
+                      f"{(tmp / page_name).stat().st_size / 1e6:.2f} MB, exported in "
+                      f"{time.perf_counter() - t0:.1f} s", flush=True)
+            while jobs:
+                do_job()
+        except BaseException:
+            runner.abort()
+            raise
+        finally:
+            runner.close()
+        print(f"== {len(fig_names)} figure file(s) in {out / 'figures'} "
+              f"({t_files:.1f} s)", flush=True)
 
         titles = [(f, t) for f, t, _ in pages]
         for j, (page_name, _t, _s) in enumerate(pages):
             p = tmp / page_name
             p.write_text(_with_nav(p.read_text(encoding="utf-8"), titles, j), encoding="utf-8")
-
-        print(f"== {len(fig_names)} figure file(s) -> {out / 'figures'}", flush=True)
-        t0 = time.perf_counter()
-        write_figure_files(fig_names, tmp / "figures")
-        print(f"      figures written in {time.perf_counter() - t0:.1f} s", flush=True)
         fig_map = {n: registry[n].notebook for n in fig_names}
         (tmp / "index.html").write_text(index_page(pages, fig_map, doc, built), encoding="utf-8")
         (tmp / ".build.json").write_text(json.dumps(state, indent=2) + "\n")

@@ -315,3 +315,22 @@ def test_cli_exit_code_names_the_failing_notebook(tmp_path, monkeypatch, capsys)
     assert "02_beta.ipynb: cell 2 raised ZeroDivisionError" in err
     assert not (tmp_path / "reports").exists()
     assert main(["execute", str(tmp_path / "missing.ipynb")]) == 2
+
+
+def test_failure_stops_the_queued_notebooks(tmp_path, synthetic_figure):
+    """Notebooks run in a worker thread; after a failure the build stops within seconds."""
+    import time
+
+    from conftest import _notebook
+
+    nb_dir = tmp_path / "nb"
+    nb_dir.mkdir()
+    nbformat.write(_notebook(["md:# fails", "import ridelib as rl\nraise KeyError('boom')"]),
+                   nb_dir / "01_fails.ipynb")
+    nbformat.write(_notebook(["md:# slow", "import time\ntime.sleep(120)"]),
+                   nb_dir / "02_slow.ipynb")
+    t0 = time.perf_counter()
+    with pytest.raises(report.NotebookError, match=r"01_fails\.ipynb: cell 1 raised KeyError"):
+        build_quiet(tmp_path / "reports", nb_dir)
+    assert time.perf_counter() - t0 < 30  # not the 120 s of the queued notebook
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["nb"]
