@@ -131,6 +131,7 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
         current["index"] = cell_index
 
     def on_notebook_start(notebook):
+        _slice_waits(client.kc)
         if started is not None:
             started(client.km)
 
@@ -159,6 +160,36 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
             raise NotebookError(f"{path.name}: could not run ({what})") from exc
         raise NotebookError(_cell_message(path, nb, idx, f"failed with {what}")) from exc
     return nb
+
+
+#: Longest single wait on a kernel channel (s); see :func:`_slice_waits`.
+POLL_SLICE_S = 0.5
+
+
+def _slice_waits(kc, step_s: float = POLL_SLICE_S) -> None:
+    """Make the kernel client wait for shell and IOPub messages in short slices.
+
+    nbclient waits for a cell's reply with one poll lasting the whole cell timeout. We saw
+    (rarely, on a busy machine) that poll miss its wake-up and return only at the timeout, with
+    the reply waiting all along: a 4 s notebook took 305 s and no error. Polling in slices of
+    ``step_s`` bounds the cost of a missed wake-up; the overall timeouts are unchanged.
+    """
+    from queue import Empty
+
+    for channel in (kc.shell_channel, kc.iopub_channel):
+        original = channel.get_msg
+
+        async def get_msg(timeout=None, _original=original):
+            deadline = None if timeout is None else time.monotonic() + timeout
+            while True:
+                left = step_s if deadline is None else deadline - time.monotonic()
+                try:
+                    return await _original(timeout=max(0.0, min(step_s, left)))
+                except Empty:
+                    if deadline is not None and time.monotonic() >= deadline:
+                        raise
+
+        channel.get_msg = get_msg
 
 
 def _last_line(text) -> str:
@@ -791,6 +822,21 @@ class _Runner:
         self._pool.shutdown(wait=True)
 
 
+def _slowest_cell(nb) -> tuple[int, float] | None:
+    """(index, seconds) of the slowest cell, from nbclient's timing metadata."""
+    best = None
+    for i, cell in enumerate(nb.cells):
+        t = cell.get("metadata", {}).get("execution", {})
+        try:
+            a = _dt.datetime.fromisoformat(t["iopub.execute_input"].replace("Z", "+00:00"))
+            b = _dt.datetime.fromisoformat(t["shell.execute_reply"].replace("Z", "+00:00"))
+        except (KeyError, ValueError, AttributeError):
+            continue
+        if best is None or (b - a).total_seconds() > best[1]:
+            best = (i, (b - a).total_seconds())
+    return best
+
+
 def _raise_first_failure(futures) -> None:
     for fut in futures:
         if fut.done() and not fut.cancelled() and fut.exception() is not None:
@@ -910,7 +956,9 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
                                             "execute_s": round(t_exec, 2)}
                 built[stem] = f"executed in {t_exec:.1f} s"
                 pages.append((page_name, title, stem))
-                print(f"      {it['path'].name}: executed in {t_exec:.1f} s; page "
+                slow = _slowest_cell(nb)
+                slow = f" (slowest: cell {slow[0]}, {slow[1]:.1f} s)" if slow else ""
+                print(f"      {it['path'].name}: executed in {t_exec:.1f} s{slow}; page "
                       f"{(tmp / page_name).stat().st_size / 1e6:.2f} MB, exported in "
                       f"{time.perf_counter() - t0:.1f} s", flush=True)
             while jobs:

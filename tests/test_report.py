@@ -334,3 +334,33 @@ def test_failure_stops_the_queued_notebooks(tmp_path, synthetic_figure):
         build_quiet(tmp_path / "reports", nb_dir)
     assert time.perf_counter() - t0 < 30  # not the 120 s of the queued notebook
     assert sorted(p.name for p in tmp_path.iterdir()) == ["nb"]
+
+
+def test_slice_waits_bounds_each_poll():
+    """Kernel waits are cut into short polls; the caller's overall timeout still holds."""
+    import asyncio
+    import time
+    from queue import Empty
+    from types import SimpleNamespace
+
+    class Channel:
+        def __init__(self, ready_after_s):
+            self.ready_at = time.monotonic() + ready_after_s
+            self.polls = []
+
+        async def get_msg(self, timeout=None):
+            self.polls.append(timeout)
+            await asyncio.sleep(min(timeout, max(0.0, self.ready_at - time.monotonic())))
+            if time.monotonic() >= self.ready_at:
+                return {"msg": "reply"}
+            raise Empty
+
+    shell, iopub = Channel(0.25), Channel(1e9)
+    kc = SimpleNamespace(shell_channel=shell, iopub_channel=iopub)
+    report._slice_waits(kc, step_s=0.05)
+    assert asyncio.run(kc.shell_channel.get_msg(timeout=300)) == {"msg": "reply"}
+    assert max(shell.polls) <= 0.05 and len(shell.polls) >= 4
+    t0 = time.monotonic()
+    with pytest.raises(Empty):
+        asyncio.run(kc.iopub_channel.get_msg(timeout=0.2))
+    assert 0.19 < time.monotonic() - t0 < 1.0
