@@ -837,6 +837,34 @@ def _slowest_cell(nb) -> tuple[int, float] | None:
     return best
 
 
+def _prepare_kernel_side() -> None:
+    """Import, in the main thread, what the notebook worker thread would import lazily.
+
+    A module that the worker is half-way through importing is already in ``sys.modules``;
+    matplotlib peeks there for IPython and then calls ``IPython.get_ipython`` on a partially
+    initialised module (seen: "partially initialized module 'IPython' has no attribute
+    'get_ipython'"). Looking the kernel up here imports jupyter_client's lazy parts (which import
+    IPython) and fails early, with a clear message, if the kernel is not installed.
+    """
+    import IPython  # noqa: F401  (ipykernel's dependency: always there with the kernel)
+    import jupyter_client.provisioning  # noqa: F401
+    import nbclient  # noqa: F401
+    import nbclient.exceptions  # noqa: F401
+    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+
+    try:
+        import psutil  # noqa: F401  (jupyter_client imports it when it stops a kernel)
+    except ImportError:
+        pass
+
+    try:
+        KernelSpecManager().get_kernel_spec(KERNEL_NAME)
+    except NoSuchKernel as exc:
+        raise ValueError(f"no Jupyter kernel named {KERNEL_NAME!r}: install it with "
+                         "`python -m ipykernel install --sys-prefix --name python3` "
+                         "(`make` does this)") from exc
+
+
 def _raise_first_failure(futures) -> None:
     for fut in futures:
         if fut.done() and not fut.cancelled() and fut.exception() is not None:
@@ -909,6 +937,7 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
                                      and (out / item["page"]).is_file()) else None
             plan.append(item)
         (tmp / "figures").mkdir()
+        _prepare_kernel_side()
         runner = _Runner()
         try:
             futures = {it["stem"]: runner.submit(it["label"], it["path"])

@@ -364,3 +364,26 @@ def test_slice_waits_bounds_each_poll():
     with pytest.raises(Empty):
         asyncio.run(kc.iopub_channel.get_msg(timeout=0.2))
     assert 0.19 < time.monotonic() - t0 < 1.0
+
+
+def test_worker_thread_imports_nothing_new(synthetic_report):
+    """After ``_prepare_kernel_side`` running a notebook imports no further package.
+
+    The worker thread must not import what the main thread may peek at half-initialised
+    (matplotlib looks for IPython in ``sys.modules``), so the main thread imports it first.
+    """
+    import subprocess
+    import sys
+
+    _, nb_dir, _ = synthetic_report
+    code = (
+        "import sys, ridelib.report as r\n"
+        "r._prepare_kernel_side()\n"
+        "before = set(sys.modules)\n"
+        f"r.execute({str(nb_dir / '02_beta.ipynb')!r})\n"
+        "print(sorted(m for m in set(sys.modules) - before\n"
+        "             if not m.startswith('encodings.') and m != 'resource'))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"
