@@ -28,6 +28,19 @@ def test_time_domain_a_w_agrees_with_psd_route(speed, road, seed):
     assert m.vdv_m_s175 > m.a_w_m_s2 * m.duration_s**0.25  # VDV >= a_w T^(1/4)
 
 
+def test_discretised_quarter_car_equals_lsim_integration_in_steady_state():
+    # The FOH sections and scipy's lsim integrate the same state space; they differ only in
+    # the start-up transient (different implied initial state), which the second pass drops.
+    from scipy import signal
+
+    run = beyond.simulate_body_acceleration(80.0, "average", 10.0, seed=2)
+    A, B, C, D = quarter_car.state_space()
+    _, out, _ = signal.lsim((A, B, C, D), run.road_m, run.t_s)
+    second = run.t_s >= run.period_s
+    err = np.abs(out[second, 2] - run.body_acceleration_m_s2[second])
+    assert np.max(err) < 1e-6 * np.std(out[second, 2])
+
+
 def test_time_run_is_reproducible_and_seed_dependent():
     a = beyond.simulate_body_acceleration(80.0, "average", 20.0, seed=3)
     b = beyond.simulate_body_acceleration(80.0, "average", 20.0, seed=3)

@@ -95,16 +95,22 @@ def front_2d(s: beyond.Sweep) -> np.ndarray:
 
 def plot_carpet(ax, s: beyond.Sweep, opt: beyond.Optimum | None = None,
                 paper: beyond.Optimum | None = None):
-    """Carpet plot over (ks, cs): a_w filled, tyre-load and travel limits as lines."""
+    """Carpet plot over (ks, cs): a_w filled; tyre-load, travel and body-mode limits and the
+    1974 FDP boundary (worst band = boundary) as lines."""
     K, C = np.meshgrid(s.ks_n_per_m / 1e3, s.cs_ns_per_m, indexing="ij")
     levels = np.geomspace(0.3, 8.0, 22)
     cf = ax.contourf(K, C, np.clip(s.a_w_m_s2, levels[0], levels[-1]), levels=levels,
                      cmap="viridis", norm="log")
-    ax.figure.colorbar(cf, ax=ax, label="a_w Wk (m/s$^2$)", ticks=[0.315, 0.63, 1, 2, 4, 8],
+    ax.figure.colorbar(cf, ax=ax, label="a_w (m/s$^2$)", ticks=[0.315, 0.63, 1, 2, 4, 8],
                        format="%g")
     ct = ax.contour(K, C, s.tyre_load_ratio, levels=[beyond.TYRE_LOAD_RATIO_MAX],
                     colors="w", linewidths=1.5)
     ax.clabel(ct, fmt=f"tyre load {beyond.TYRE_LOAD_RATIO_MAX:g}", fontsize=7)
+    if s.fdp_ratio.min() < 1.0 < s.fdp_ratio.max():
+        ax.contour(K, C, s.fdp_ratio, levels=[1.0], colors=COLOURS[1], linewidths=1.2,
+                   linestyles="-.")
+        ax.plot([], [], color=COLOURS[1], ls="-.", lw=1.2,
+                label="1974: worst band = 4 h FDP (met inside)")
     if s.travel_rms_m.max() > beyond.TRAVEL_RMS_MAX_M:
         cw = ax.contour(K, C, s.travel_rms_m, levels=[beyond.TRAVEL_RMS_MAX_M],
                         colors="orange", linewidths=1.2, linestyles="--")
@@ -154,7 +160,7 @@ def plot_front(ax, fronts: dict, paper: beyond.Optimum | None = None,
     ticks = [0.1, 0.2, 0.5, 1, 2, 5, 10]
     ax.set_yticks(ticks, [f"{t:g}" for t in ticks])
     ax.minorticks_off()
-    decorate(ax, title="comfort vs road holding (travel, body-mode limits met)",
+    decorate(ax, title="comfort vs road holding (limits met)",
              xlabel="RMS dynamic tyre load / static load", ylabel="a_w Wk (m/s$^2$)",
              xlim=(0.15, 0.8))
     ax.legend(fontsize=7, loc="upper right")
