@@ -176,7 +176,7 @@ def simulate_body_acceleration(speed_kmh: float = ride.PAPER_SPEED_KMH,
     """
     car = quarter_car.load() if car is None else car
     _checks.in_range("fs_hz", fs_hz, 400.0, 1e5)
-    t, y = road_mod.time_profile(road, speed_kmh, duration_s, fs_hz, seed=seed,
+    _, y = road_mod.time_profile(road, speed_kmh, duration_s, fs_hz, seed=seed,
                                  f_min_hz=f_min_hz)
     y2 = np.tile(y, 2)
     acc = _signal.sosfilt(_body_acceleration_sos(car, float(fs_hz)), y2)

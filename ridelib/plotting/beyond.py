@@ -176,7 +176,9 @@ def plot_body_mode_study(ax, rows: list[dict]):
             label="longitudinal a_w x 10, engine 3000 rpm (Wd)")
     ax.plot(f, [r["transmissibility_at_engine"] * 10 for r in rows], ":^", color=COLOURS[2],
             label=f"|x2/x1| x 10 at {rows[0]['engine_freq_hz']:.3g} Hz")
-    ax.axvline(2.033, color="0.5", lw=0.8, ls=":")
+    for r in rows:
+        if r["scale"] == 1.0:  # the paper's suspension
+            ax.axvline(r["f_body_hz"], color="0.5", lw=0.8, ls=":")
     decorate(ax, title="moving the body mode (springs x s, damping ratio kept)",
              xlabel="body-mode frequency (Hz)", ylabel="m/s$^2$ (and x 10 scaled)")
     ax.legend(fontsize=7)
