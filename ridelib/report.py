@@ -574,6 +574,12 @@ def _exporter():
     )
 
 
+def _shown_figures(source: str) -> list[str]:
+    """Names in ``rl.widgets.show("name")`` calls of a code cell (commented lines ignored)."""
+    code = "\n".join(ln.split("#", 1)[0] for ln in source.splitlines())
+    return _SHOW_CALL.findall(code)
+
+
 def export_page(nb, stem: str, *, frames: dict[str, str], registered: list[str]) -> str:
     """HTML of executed notebook ``nb`` with slider cells replaced by precomputed frames.
 
@@ -585,13 +591,16 @@ def export_page(nb, stem: str, *, frames: dict[str, str], registered: list[str])
 
     import nbformat
 
+    from . import widgets
+
+    known = widgets.registry()
     nb = copy.deepcopy(nb)
     nb.metadata.pop("widgets", None)  # widget state would pull the widget manager from a CDN
     shown = []
     for cell in nb.cells:
         if cell.cell_type != "code":
             continue
-        names = _SHOW_CALL.findall(cell.source)
+        names = [n for n in _shown_figures(cell.source) if n in known]
         if not names:
             continue
         kept = [o for o in cell.get("outputs", [])
@@ -876,7 +885,7 @@ def _figures_needed(path: Path, stem: str, registry: dict) -> list[str]:
     import nbformat
 
     nb = nbformat.read(path, as_version=4)
-    shown = [n for c in nb.cells if c.cell_type == "code" for n in _SHOW_CALL.findall(c.source)]
+    shown = [n for c in nb.cells if c.cell_type == "code" for n in _shown_figures(c.source)]
     mine = [n for n, spec in registry.items() if spec.notebook == stem]
     return list(dict.fromkeys(n for n in shown + mine if n in registry))
 

@@ -387,3 +387,9 @@ def test_worker_thread_imports_nothing_new(synthetic_report):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_shown_figures_ignores_comments():
+    src = 'x = 1\n# rl.widgets.show("a")\nrl.widgets.show("b", rpm=3)  # show("c")\nw.show( \'d\' )'
+    assert report._shown_figures(src) == ["b"]
+    assert report._shown_figures("rl.widgets.show('d')") == ["d"]
