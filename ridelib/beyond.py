@@ -230,14 +230,9 @@ def _quadrature(nodes_per_band: int = 24, nodes_outside: int = 48):
     segs = ([(SWEEP_F_MIN_HZ, edges[0, 0], nodes_outside)]
             + [(lo, hi, nodes_per_band) for lo, hi in edges]
             + [(edges[-1, 1], SWEEP_F_MAX_HZ, nodes_outside)])
-    fs, ws = [], []
-    for lo, hi, n in segs:
-        x, w = np.polynomial.legendre.leggauss(n)
-        a, b = np.log(lo), np.log(hi)
-        f = np.exp(0.5 * (b - a) * x + 0.5 * (b + a))
-        fs.append(f)
-        ws.append(0.5 * (b - a) * w * f)
-    f, w = np.concatenate(fs), np.concatenate(ws)
+    nodes = [spectra.log_gauss_nodes(lo, hi, n) for lo, hi, n in segs]
+    f = np.concatenate([fn[0] for fn in nodes])
+    w = np.concatenate([fn[1] for fn in nodes])
     Wb = np.zeros((edges.shape[0], f.size))
     start = nodes_outside
     for i in range(edges.shape[0]):

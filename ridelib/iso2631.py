@@ -91,7 +91,9 @@ def exposure_label(exposure) -> str:
     )
 
 
-def _axis(axis: str) -> str:
+def axis_name(axis: str) -> str:
+    """Canonical axis name (``vertical``, ``longitudinal``, ``lateral``) of an axis or alias
+    (``z``/``a_z``, ``x``/``a_x``, ``y``/``a_y``); ``ValueError`` otherwise."""
     if isinstance(axis, str):
         a = _AXIS_ALIASES.get(axis.strip().lower(), axis.strip().lower())
         if a in AXES:
@@ -127,7 +129,7 @@ def boundary(centres_hz=spectra.NOMINAL_CENTRES_HZ, axis: str = "vertical", expo
         exposure time the standard does not tabulate.
     """
     idx = spectra.band_index(centres_hz)
-    ax = _axis(axis)
+    ax = axis_name(axis)
     _checks.one_of("criterion", criterion, CRITERIA)
     tab = _tables()
     lab = exposure_label(exposure)

@@ -32,14 +32,13 @@ import functools
 import numpy as np
 from scipy import signal as _signal
 
-from . import _checks, params
+from . import _checks, iso2631, params
 from ._io import data_path
 
 ISO_FILE = "iso2631_1997.toml"
 WEIGHTINGS = ("Wk", "Wd")
 #: Axis -> principal weighting for a seated person, seat surface (comfort and health).
 AXIS_WEIGHTING = {"vertical": "Wk", "longitudinal": "Wd", "lateral": "Wd"}
-_AXIS_ALIASES = {"z": "vertical", "x": "longitudinal", "y": "lateral"}
 PURPOSES = ("comfort", "health")
 #: Frequency grid (Hz) for PSD integrals: the weightings are below 1e-3 outside it.
 PSD_GRID_HZ = np.geomspace(0.02, 1000.0, 6000)
@@ -94,9 +93,10 @@ def _weighting_name(axis_or_name: str) -> str:
         key = axis_or_name.strip()
         if key in WEIGHTINGS:
             return key
-        axis = _AXIS_ALIASES.get(key.lower(), key.lower())
-        if axis in AXIS_WEIGHTING:
-            return AXIS_WEIGHTING[axis]
+        try:
+            return AXIS_WEIGHTING[iso2631.axis_name(key)]
+        except ValueError:
+            pass
     raise ValueError(
         f"axis must be one of {list(AXIS_WEIGHTING)} (or z, x, y) or a weighting "
         f"{list(WEIGHTINGS)}, got {axis_or_name!r}"

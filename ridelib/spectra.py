@@ -56,6 +56,20 @@ def _gauss_nodes(n: int):
     return np.polynomial.legendre.leggauss(n)
 
 
+def log_gauss_nodes(lo_hz, hi_hz, n: int):
+    """Gauss-Legendre nodes and weights in log-frequency on ``[lo_hz, hi_hz]``.
+
+    ``sum(w * S(f))`` approximates the integral of ``S`` over the interval; integrating in
+    log f puts the nodes where 1/3-octave spectra vary. ``lo_hz``/``hi_hz`` may be arrays of
+    intervals: the result then has shape ``(..., n)``.
+    """
+    x, wx = _gauss_nodes(int(n))
+    lo = np.log(np.asarray(lo_hz, dtype=float))[..., None]
+    hi = np.log(np.asarray(hi_hz, dtype=float))[..., None]
+    f = np.exp(0.5 * (hi - lo) * x + 0.5 * (hi + lo))
+    return f, 0.5 * (hi - lo) * wx * f
+
+
 def band_rms_from_psd_function(psd, centres_hz=NOMINAL_CENTRES_HZ, *, nodes: int = 96):
     """RMS in each band of a one-sided PSD given as a function of frequency.
 
@@ -71,8 +85,8 @@ def band_rms_from_psd_function(psd, centres_hz=NOMINAL_CENTRES_HZ, *, nodes: int
     centres_hz : array_like
         Nominal band centres (Hz).
     nodes : int
-        Gauss-Legendre nodes per band, in log-frequency; 96 nodes integrate a resonance of
-        1 % damping inside a band to better than 0.1 %.
+        Gauss-Legendre nodes per band, in log-frequency (:func:`log_gauss_nodes`); 96 nodes
+        integrate a resonance of 1 % damping inside a band to better than 0.1 %.
 
     Returns
     -------
@@ -80,13 +94,9 @@ def band_rms_from_psd_function(psd, centres_hz=NOMINAL_CENTRES_HZ, *, nodes: int
         RMS per band (units).
     """
     edges = band_edges(centres_hz)
-    x, w = _gauss_nodes(nodes)
-    lo, hi = np.log(edges[:, 0])[:, None], np.log(edges[:, 1])[:, None]
-    u = 0.5 * (hi - lo) * x[None, :] + 0.5 * (hi + lo)
-    f = np.exp(u)
+    f, w = log_gauss_nodes(edges[:, 0], edges[:, 1], nodes)
     vals = np.asarray(psd(f.ravel()), dtype=float).reshape(f.shape)
-    mean_square = (0.5 * (hi - lo)[:, 0]) * np.sum(w[None, :] * vals * f, axis=1)
-    return np.sqrt(mean_square)
+    return np.sqrt(np.sum(w * vals, axis=1))
 
 
 @functools.lru_cache(maxsize=32)
