@@ -464,8 +464,9 @@ def mode_energy(model: LumpedModel, n_modes: int = 5) -> ModeEnergy:
         s.k * np.abs(s.ca * phi[s.a] + (s.cb * phi[s.b] if s.b is not None else 0.0)) ** 2
         for s in model.springs
     ])
-    ref = phi / rigid_motion(model)[:, None]
-    ref = ref / ref[np.nanargmax(np.abs(ref), axis=0), np.arange(n_modes)]
+    with np.errstate(invalid="ignore"):   # DOFs off the spring chain (vertical) stay NaN
+        ref = phi / rigid_motion(model)[:, None]
+        ref = ref / ref[np.nanargmax(np.abs(ref), axis=0), np.arange(n_modes)]
     return ModeEnergy(
         modes.freq_hz[:n_modes], modes.damping_ratio[:n_modes],
         kin / kin.sum(axis=0), strain / strain.sum(axis=0), ref.real,

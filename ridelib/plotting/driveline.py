@@ -12,6 +12,7 @@ import functools
 
 import numpy as np
 from matplotlib.patches import Circle, Rectangle
+from matplotlib.ticker import NullLocator
 
 from .. import driveline, engine, spectra, widgets
 from ..lumped import LumpedModel
@@ -327,7 +328,10 @@ def plot_frf(axes, freq_hz, G, peaks_hz, *, paper_hz=driveline.PAPER_FRF_PEAKS_H
                         fontsize=8, color=COLOURS[1])
         ax.plot([], [], ":", color="0.6", label="paper's peaks")
         decorate(ax, title=f"|G| J2 -> {names[j]}{title_suffix}", xlabel="frequency (Hz)",
-                 ylabel=f"|G| {units[j]}", xlim=(0, freq_hz[-1]))
+                 ylabel=f"|G| {units[j]}", xlim=(0, freq_hz[-1]), legend=False)
+        # A fixed place: matplotlib's "best" search over 8000 points costs ~0.4 s a draw.
+        ax.legend(fontsize=8, loc="upper right")
+        ax.yaxis.set_minor_locator(NullLocator())   # 9 decades of minor ticks slow redraws
     return axes
 
 
@@ -406,6 +410,7 @@ def plot_wheel_spectrum(ax, resp: driveline.ForcedResponse, lines_hz, resonance_
              xlabel="frequency (Hz)", ylabel="amplitude (rad/s)", xlim=(0, fmax_hz),
              ylim=(0.3 * mag[band].min(), 5 * mag[band].max()))
     ax.legend(fontsize=7.5, loc="upper right")
+    ax.yaxis.set_minor_locator(NullLocator())
     return ax
 
 

@@ -81,7 +81,7 @@ def plot_longitudinal_iso(ax, centres_hz, rms_by_rpm: dict, boundary_m_s2, *,
         ok = np.asarray(rms) > 0
         ax.loglog(np.asarray(centres_hz)[ok], np.asarray(rms)[ok], "--o", ms=3,
                   color=COLOURS[k % len(COLOURS)], label=f"body, {rpm:g} rpm")
-    ax.loglog(centres_hz, boundary_m_s2, "-", lw=2.2, color=COLOURS[1], alpha=0.45,
+    ax.loglog(centres_hz, boundary_m_s2, "-", lw=2.2, color="k", alpha=0.45,
               label=f"ISO 2631 FDP {exposure}, longitudinal")
     decorate(ax, title="Body longitudinal RMS acceleration vs ISO 2631",
              xlabel="1/3-octave band centre (Hz)", ylabel="RMS acceleration (m/s$^2$)",
