@@ -5,7 +5,9 @@
 
 1. the summary (``summary.json``, see :mod:`ridelib.summary`);
 2. every ``notebooks/NN_topic.ipynb`` in file order through a fresh ``python3`` kernel
-   (:mod:`nbclient`, working directory ``notebooks/``), unless its inputs are unchanged;
+   (:mod:`nbclient`, working directory ``notebooks/``), unless its inputs are unchanged.
+   The notebooks run one after another in a worker thread (each kernel is its own process)
+   while the main thread draws the slider frames and figure files, so both cores work;
 3. one page ``NN_topic.html`` per notebook: code folded into ``<details>``, figures inline
    (base64), maths typeset by matplotlib's mathtext into inline SVG, no script, style sheet or
    font from a network -- every page opens from ``file://`` offline.  The dead ipywidgets output
