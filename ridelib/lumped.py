@@ -17,6 +17,7 @@ guarded by the eigenvector conditioning, with a batched second-order solve
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import weakref
@@ -450,6 +451,13 @@ class FrequencyResponse:
     #: Frequencies per chunk (bounds the temporary memory; 1024-8192 ran equally fast on
     #: the benchmark machine, 256 and below were slower).
     CHUNK = 2048
+    #: BLAS threads for the products of one call (``None``: leave the BLAS setting alone).
+    #: The products are small (q <= 2n + 10 inner dimension); with two OpenBLAS threads on
+    #: a busy 2-core machine a call waits for a descheduled thread: a (2048 x 28) @ (28 x 1)
+    #: product took 8-18 ms instead of 25 us. With one thread an idle machine loses at most
+    #: ~1.3x on the widest products. Applied through threadpoolctl when it is installed
+    #: (restored on return; other threads' BLAS calls during the call are limited too).
+    BLAS_THREADS = 1
 
     def __init__(self, model: LumpedModel, inputs, outputs=None, route: str = "auto",
                  allow_rigid_body: bool = False):
@@ -545,13 +553,19 @@ class FrequencyResponse:
             raise ValueError(f"out must be complex128 of shape {(N, p, m)} and C-contiguous, "
                              f"got {out.dtype} {out.shape}"
                              + ("" if out.flags.c_contiguous else " (not contiguous)"))
-        flat = out.reshape(N, p * m)
+        # Setting the BLAS threads costs ~10 us: not worth it for a few frequencies.
+        with _blas_threads(self.BLAS_THREADS if N >= 64 else None):
+            self._fill(f, out.reshape(N, p * m))
+        return out
+
+    def _fill(self, f: np.ndarray, flat: np.ndarray) -> None:
+        N, pm = flat.shape
         if self.route != "modal":
             for s in range(0, N, self.CHUNK):
                 sl = slice(s, min(N, s + self.CHUNK))
                 flat[sl] = direct_response(self.model, f[sl], self.inputs,
-                                           self.outputs).reshape(-1, p * m)
-            return out
+                                           self.outputs).reshape(-1, pm)
+            return
         phi = np.empty((min(N, self.CHUNK), self._P.shape[0]), dtype=complex)
         half = self._P_disp.shape[1] if self._P_disp is not None else 0
         for s in range(0, N, self.CHUNK):
@@ -565,7 +579,25 @@ class FrequencyResponse:
                 np.multiply(iw[:, None], flat[sl, :half], out=flat[sl, half:])
             else:
                 np.matmul(basis, self._P, out=flat[sl])
-        return out
+
+
+_BLAS = {}
+
+
+def _blas_threads(n):
+    """Context limiting the BLAS to ``n`` threads (threadpoolctl), or doing nothing when
+    ``n`` is None or threadpoolctl is not installed. The controller is made once."""
+    if n is None:
+        return contextlib.nullcontext()
+    if "controller" not in _BLAS:
+        try:
+            from threadpoolctl import ThreadpoolController
+        except ImportError:
+            _BLAS["controller"] = None
+        else:
+            _BLAS["controller"] = ThreadpoolController()
+    ctl = _BLAS["controller"]
+    return contextlib.nullcontext() if ctl is None else ctl.limit(limits=n, user_api="blas")
 
 
 def _reachable(A: np.ndarray, B: np.ndarray) -> np.ndarray:
