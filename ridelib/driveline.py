@@ -376,6 +376,7 @@ def _summary() -> dict:
     modes = model.modes()
     resp = forced_response(model, 3000.0, [model.n_dof + WHEEL_DOF])
     peaks = spectra.find_peaks_hz(resp.freq_hz, np.abs(resp.Z[0]), n=6, prominence_db=6.0,
+                                  refine="centroid",
                                   fmin_hz=1.0)
     return {
         "M": model.M, "C": model.C, "K": model.K,

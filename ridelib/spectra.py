@@ -195,14 +195,22 @@ def band_rms_from_spectrum(freq_hz, X, enbw_hz: float, centres_hz=NOMINAL_CENTRE
 
 
 def find_peaks_hz(freq_hz, magnitude, *, n: int | None = None, prominence_db: float = 3.0,
-                  fmin_hz: float = 0.0, fmax_hz: float = np.inf):
-    """Frequencies of the local maxima of ``magnitude``, refined by parabolic interpolation.
+                  fmin_hz: float = 0.0, fmax_hz: float = np.inf, refine: str = "parabolic"):
+    """Frequencies of the local maxima of ``magnitude``, refined between bins.
 
     Peaks are kept when their prominence exceeds ``prominence_db`` (in dB of magnitude).
     With ``n`` only the ``n`` largest are returned. Result ascending in frequency.
+
+    ``refine`` says how a peak is placed between grid points: ``"parabolic"`` (a parabola
+    through the three dB values: right for a smooth resonance on a fine grid), ``"centroid"``
+    (the magnitude-weighted centre of the bins within 1 dB of the top: right for a line seen
+    through a flat-top window, whose top spans several bins and is symmetric about the line)
+    or ``"none"``.
     """
+    _checks.one_of("refine", refine, ("parabolic", "centroid", "none"))
     freq_hz = np.asarray(freq_hz, float)
-    mag_db = 20 * np.log10(np.maximum(np.abs(np.asarray(magnitude, float)), 1e-300))
+    mag = np.abs(np.asarray(magnitude, float))
+    mag_db = 20 * np.log10(np.maximum(mag, 1e-300))
     idx, props = _signal.find_peaks(mag_db, prominence=prominence_db)
     keep = (freq_hz[idx] >= fmin_hz) & (freq_hz[idx] <= fmax_hz)
     idx = idx[keep]
@@ -211,11 +219,19 @@ def find_peaks_hz(freq_hz, magnitude, *, n: int | None = None, prominence_db: fl
     idx = np.sort(idx)
     out = []
     for i in idx:
-        if 0 < i < freq_hz.size - 1:
+        if refine == "parabolic" and 0 < i < freq_hz.size - 1:
             y0, y1, y2 = mag_db[i - 1 : i + 2]
             denom = y0 - 2 * y1 + y2
             shift = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
             out.append(freq_hz[i] + shift * (freq_hz[i + 1] - freq_hz[i]))
+        elif refine == "centroid":
+            lo = hi = i
+            while lo > 0 and mag_db[lo - 1] >= mag_db[i] - 1.0:
+                lo -= 1
+            while hi < freq_hz.size - 1 and mag_db[hi + 1] >= mag_db[i] - 1.0:
+                hi += 1
+            w = mag[lo : hi + 1]
+            out.append(float(np.sum(w * freq_hz[lo : hi + 1]) / np.sum(w)))
         else:
             out.append(freq_hz[i])
     return np.array(out)

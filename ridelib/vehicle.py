@@ -207,6 +207,7 @@ def _summary() -> dict:
     model = default_model()
     r = body_response(3000.0, model)
     peaks = spectra.find_peaks_hz(r.freq_hz, np.abs(r.Z[0]), n=6, prominence_db=6.0,
+                                  refine="centroid",
                                   fmin_hz=1.0)
     return {
         "M": model.M, "C": model.C, "K": model.K,

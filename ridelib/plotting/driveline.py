@@ -424,6 +424,7 @@ def _resonance_hz() -> float:
 def wheel_peaks(resp: driveline.ForcedResponse, n: int = 6) -> np.ndarray:
     """The ``n`` largest peaks (Hz) of the wheel-speed spectrum above 1 Hz (6 dB prominence)."""
     return spectra.find_peaks_hz(resp.freq_hz, np.abs(resp.Z[0]), n=n, prominence_db=6.0,
+                                 refine="centroid",
                                  fmin_hz=1.0)
 
 
