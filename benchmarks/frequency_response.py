@@ -13,7 +13,6 @@ Run: ``.venv/bin/python benchmarks/frequency_response.py [--quick]``.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import statistics
 import sys
 import time
@@ -25,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common as c  # noqa: E402
 
 SIZES = (1_000, 10_000, 100_000)
+THREADS_FREE = "ridelib, BLAS threads left alone"
 #: Filled by run(): numbers for run_all's headline section.
 MEASURED: dict = {"timing": {}, "accuracy": {}, "fixed": {}, "route": {}, "low_f": {}}
 TIMING_HEADER = ["model", "N", "method", "us / freq (median)", "us / freq (min)",
@@ -54,11 +54,10 @@ def methods(model, rigid):
     states = range(2 * model.n_dof)
     out = {}
     route = fr.route + (f" ({fr.deflated} poles deflated)" if fr.deflated else "")
-    out["ridelib"] = (fr, f"route {route}, default BLAS threads")
-
-    # The limit is entered once around the whole measurement (time_methods), not per call:
-    # entering threadpool_limits costs milliseconds.
-    out["ridelib, 1 BLAS thread"] = (fr, "same evaluator under threadpool_limits(1)")
+    out["ridelib"] = (fr, f"route {route}, as shipped (BLAS_THREADS = 1)")
+    free = FrequencyResponse(model, c.INPUTS, allow_rigid_body=rigid)
+    free.BLAS_THREADS = None
+    out[THREADS_FREE] = (free, "same evaluator, the BLAS left at its default threads")
     out["direct_response"] = (lambda f: direct_response(model, f, c.INPUTS, states),
                               "batched (K - w^2 M + iwC) X = R")
     sys_ct = _control_system(model, c.INPUTS)
@@ -99,8 +98,6 @@ def scipy_siso(model, freq_hz, output):
 
 
 def time_methods(label, model, meths, sizes, quick):
-    from threadpoolctl import threadpool_limits
-
     rows = []
     for N in sizes:
         f = np.linspace(FMIN_HZ, FMAX_HZ, N)
@@ -119,10 +116,7 @@ def time_methods(label, model, meths, sizes, quick):
             for name, (fn, repeat, min_time) in plan.items():
                 if r >= repeat:
                     continue
-                ctx = threadpool_limits(1, user_api="blas") if "1 BLAS thread" in name \
-                    else contextlib.nullcontext()
-                with ctx:
-                    runs[name] += c.run_times(lambda fn=fn, f=f: fn(f), 1, min_time)
+                runs[name] += c.run_times(lambda fn=fn, f=f: fn(f), 1, min_time)
         for name, rr in runs.items():
             t[name], tmin[name] = statistics.median(rr), min(rr)
             MEASURED["timing"][label, N, name] = (t[name] / N * 1e6, tmin[name] / N * 1e6)
@@ -169,7 +163,7 @@ def accuracy(label, model, rigid, meths):
     chk = c.reference_state_space(model, c.INPUTS, f[[0, len(f) // 2, -1]])
     ref_check = float(c.relative_error(chk, ref[[0, len(f) // 2, -1]]).max())
     errs = {name: c.relative_error(fn(f), ref) for name, (fn, _) in meths.items()
-            if name != "ridelib, 1 BLAS thread"}
+            if name != THREADS_FREE}
     # Not a method: how much G moves when K, M, C are perturbed at the double rounding level.
     errs["data sensitivity (K, M, C x (1 +- 2^-53))"] = c.relative_error(
         c.reference(model, c.INPUTS, f, perturb=2.0**-53), ref)
@@ -290,9 +284,13 @@ NOTES = """### How to read the accuracy tables
   zeros/poles/gain and loses accuracy with frequency (up to O(1) relative error at 200 Hz
   on the vehicle): it is shown for one SISO entry, relative to that entry.
 - **Threads.** On this 2-core shared machine two OpenBLAS threads lose to one whenever
-  the other core is busy (a call waits a scheduler slice for its second thread): compare
-  the 'ridelib' and 'ridelib, 1 BLAS thread' rows. Set `OPENBLAS_NUM_THREADS=1` (or use
-  `threadpoolctl.threadpool_limits(1)`) when the machine is shared.
+  the other core is busy (a call waits for its descheduled second thread): a
+  (2048 x 28) @ (28 x 1) product took 8-18 ms with two threads instead of 25 us with
+  one. ridelib's evaluator therefore runs its products on one BLAS thread
+  (`FrequencyResponse.BLAS_THREADS = 1`, through threadpoolctl when installed, for calls
+  of >= 64 frequencies); the row 'ridelib, BLAS threads left alone' is the same
+  evaluator with `BLAS_THREADS = None`. python-control and the batched solve run with
+  the BLAS defaults.
 """
 
 

@@ -282,12 +282,15 @@ def run(n_moves: int = 20) -> str:
             rows.append([name, spec.notebook, ", ".join(spec.sliders), msg] + ["-"] * 8)
             print(c.md_table(HEADER, rows[-1:]), flush=True)
             continue
-        ma, mb = 1e3 * statistics.median(a), 1e3 * statistics.median(b)
         a_new = [t for t, nw in zip(a, new, strict=True) if nw]
+        ma, mb = 1e3 * statistics.median(a), 1e3 * statistics.median(b)
         dom = dominant_call(spec, moves(spec, 2 * n_moves + 1, 0)[-1])
-        ok_a, ok_b = ma <= DATA_TARGET_MS, mb <= REDRAW_TARGET_MS
+        # The data verdict uses the moves to values not drawn before (a Choice's later
+        # moves are cache hits): the cost of a user's first visit to a value.
+        ma_new = 1e3 * statistics.median(a_new) if a_new else ma
+        ok_a, ok_b = ma_new <= DATA_TARGET_MS, mb <= REDRAW_TARGET_MS
         if not ok_a:
-            misses.append(f"{name} data {ma:.1f} ms > {DATA_TARGET_MS:g} ms")
+            misses.append(f"{name} data {ma_new:.1f} ms > {DATA_TARGET_MS:g} ms")
         if not ok_b:
             misses.append(f"{name} data+redraw {mb:.0f} ms > {REDRAW_TARGET_MS:g} ms")
         rows.append([name, spec.notebook, ", ".join(spec.sliders), f"{ma:.1f}",
@@ -348,7 +351,7 @@ def run(n_moves: int = 20) -> str:
 
 
 HEADER = ["figure", "notebook", "sliders", "(a) data median ms", "(a) new values: median (n)",
-          "(a) max ms", "<= 20 ms", "(b) +redraw median ms", "(b) max ms", "<= 150 ms",
+          "(a) max ms", "new values <= 20 ms", "(b) +redraw median ms", "(b) max ms", "<= 150 ms",
           "stub calls", "dominant ridelib call on a move (share)"]
 
 

@@ -34,8 +34,9 @@ def header(elapsed_s: float | None = None) -> str:
         "calibrations on the same 2 cores while these run): every time is a median of "
         "repeated runs, the load average is given per section, and numbers can move by 2x "
         "between runs. With two OpenBLAS threads on two busy cores a thread that loses its "
-        "core stalls the product for a scheduler slice (4 ms calls instead of 0.4 ms at "
-        "N = 1 000 were seen), so ridelib is also timed with BLAS limited to one thread.",
+        "core stalls a product (4-18 ms calls instead of 0.03-0.4 ms were seen), which is "
+        "why ridelib's evaluator uses one BLAS thread (see the frequency-response notes); "
+        "it is also timed with the BLAS threads left alone.",
         "",
         c.md_table(["machine", ""], rows),
     ]
@@ -53,14 +54,13 @@ def headline() -> str:
         parts = []
         for N in sorted(set(big)):
             d = fr["timing"][label, N, "ridelib"]
-            one = fr["timing"][label, N, "ridelib, 1 BLAS thread"]
+            free = fr["timing"][label, N, frequency_response.THREADS_FREE]
             ctn = fr["timing"][label, N, "python-control (numpy)"][0]
             cts = fr["timing"].get((label, N, "python-control + slycot"), (float("nan"),))[0]
             parts.append(
-                f"N = {N:,}: {d[0]:.2f} us/freq (min {d[1]:.2f}) with default BLAS threads, "
-                f"{one[0]:.2f} us (min {one[1]:.2f}) with one; python-control {ctn:.1f} us "
-                f"(numpy) / {cts:.1f} us (slycot) -> x{ctn / d[0]:.0f} / x{cts / d[0]:.0f} "
-                f"(default), x{ctn / one[0]:.0f} / x{cts / one[0]:.0f} (one thread)")
+                f"N = {N:,}: **{d[0]:.2f} us/freq** (min {d[1]:.2f}; {free[0]:.2f} with the "
+                f"BLAS threads left alone); python-control {ctn:.1f} us (numpy) / "
+                f"{cts:.1f} us (slycot) -> **x{ctn / d[0]:.0f}** / x{cts / d[0]:.0f}")
         acc = fr["accuracy"].get((label, "ridelib"))
         tb, tw, tc = fr["fixed"][label]
         lines.append(
