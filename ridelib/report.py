@@ -376,10 +376,29 @@ def frames_control(name: str, *, dpi: int = FRAME_DPI) -> str:
 # --------------------------------------------------------------------------- maths
 
 
-_TEX_ALIASES = {r"\le": r"\leq", r"\ge": r"\geq", r"\ne": r"\neq", r"\lt": "<", r"\gt": ">"}
-_TEX_ALIAS_RE = re.compile(r"\\(le|ge|ne|lt|gt)(?![A-Za-z])")
-#: Style switches mathtext does not know; display style is what it draws anyway.
-_TEX_DROP = re.compile(r"\\(displaystyle|textstyle|limits|nolimits)(?![A-Za-z])")
+#: TeX that mathtext lacks, rewritten to what it has (pattern, replacement), in order.
+_TEX_REWRITES = [
+    # style and size switches: display style is what mathtext draws anyway
+    (re.compile(r"\\(displaystyle|textstyle|limits|nolimits|tag\{[^}]*\})(?![A-Za-z])"), ""),
+    (re.compile(r"\\(big|Big|bigg|Bigg)[lrm]?(?![A-Za-z])"), ""),
+    # font commands on a single token without braces: \mathbf C -> \mathbf{C}
+    (re.compile(r"\\(mathbf|mathrm|mathit|mathsf|mathtt|mathcal|mathbb|boldsymbol)"
+                r"\s*(\\[A-Za-z]+|[A-Za-z0-9])"), r"\\\1{\2}"),
+    (re.compile(r"\\tfrac(?![A-Za-z])"), r"\\frac"),
+    (re.compile(r"\\[lr]vert(?![A-Za-z])"), "|"),
+    (re.compile(r"\\[lr]Vert(?![A-Za-z])"), r"\\|"),
+    (re.compile(r"\\le(?![A-Za-z])"), r"\\leq"),
+    (re.compile(r"\\ge(?![A-Za-z])"), r"\\geq"),
+]
+
+
+def _normalize_tex(tex: str) -> str:
+    tex = " ".join(tex.split())
+    for pattern, repl in _TEX_REWRITES:
+        tex = pattern.sub(repl, tex)
+    return tex.strip()
+
+
 _DISPLAY_MATH = re.compile(r"\$\$(.+?)\$\$|\\\[(.+?)\\\]", re.S)
 #: Inline maths may wrap onto the next line (as in Jupyter), but not across a blank line.
 _INLINE_MATH = re.compile(r"(?<![\\$])\$((?:[^$\n]|\n(?!\s*\n))+?)\$(?!\$)|\\\((.+?)\\\)")
@@ -391,12 +410,12 @@ def _math_svg(tex: str, *, size_pt: float) -> tuple[str, float, float] | None:
     from matplotlib.font_manager import FontProperties
     from matplotlib.mathtext import MathTextParser
 
-    tex = _TEX_DROP.sub("", " ".join(tex.split()))
-    tex = _TEX_ALIAS_RE.sub(lambda m: _TEX_ALIASES["\\" + m.group(1)], tex)
-    s = f"${tex}$"
+    s = f"${_normalize_tex(tex)}$"
     prop = FontProperties(size=size_pt)
     try:
         width, height, depth, _, _ = MathTextParser("path").parse(s, dpi=72, prop=prop)
+        if not (width > 0 and height > 0):
+            return None
         fig = Figure(figsize=(width / 72.0, height / 72.0))
         fig.text(0, depth / height, s, fontproperties=prop)
         buf = io.BytesIO()

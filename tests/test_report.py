@@ -144,6 +144,16 @@ def test_typeset_math():
     assert soup.select_one("div.other").get_text() == "$d$"  # only markdown / LaTeX outputs
 
 
+def test_tex_normalised_for_mathtext():
+    assert report._normalize_tex(r"\mathbf C\dot{\mathbf{x}} = \mathbf F") == \
+        r"\mathbf{C}\dot{\mathbf{x}} = \mathbf{F}"
+    assert report._normalize_tex("\\displaystyle \\tfrac{1}{2} \\le\n\\lvert x\\rvert") == \
+        r"\frac{1}{2} \leq | x|"
+    for tex in (r"\mathbf K\mathbf x", r"\Bigl( a \Bigr)", r"|\mathbf G|", r"\mathbf\Omega"):
+        assert report._math_svg(tex, size_pt=11) is not None, tex
+    assert report._math_svg(r"\quad", size_pt=11) is None  # empty box: left as TeX
+
+
 def test_figure_files_at_default_values(synthetic_report):
     out, _, _ = synthetic_report
     assert _png_size(out / "figures" / f"{SYNTHETIC_FIGURE}.png") == (7 * 200, 4 * 200)
