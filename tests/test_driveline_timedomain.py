@@ -1,0 +1,76 @@
+"""Time-domain helpers of the driveline: exact routes against solve_ivp, mode readings."""
+
+import numpy as np
+import pytest
+
+from ridelib import driveline, vehicle
+from ridelib.lumped import Damper, Dof, LumpedModel, Spring
+
+
+def _toy():
+    return LumpedModel(
+        [Dof("a", 0.2), Dof("b", 0.05), Dof("c", 1.0)],
+        [Spring("k1", 2e3, "a", "b"), Spring("k2", 5e3, "b", "c", ca=1 / 3.0),
+         Spring("k3", 1e4, "c")],
+        [Damper("c1", 3.0, "a", "b"), Damper("c2", 3.0, "b", "c", ca=1 / 3.0),
+         Damper("c3", 15.0, "c")],
+        name="toy",
+    )
+
+
+def test_rigid_motion_follows_the_gear_ratios():
+    p = driveline.load_params()
+    r = driveline.rigid_motion(driveline.default_model())
+    np.testing.assert_allclose(r[:8], 1.0)
+    np.testing.assert_allclose(r[8:11], 1 / p.gear_ratio)
+    np.testing.assert_allclose(r[11:], 1 / (p.gear_ratio * p.final_drive_ratio))
+    rv = driveline.rigid_motion(vehicle.default_model())
+    R = vehicle.load_params().tyre_radius
+    assert rv[vehicle.XU] == pytest.approx(R * r[13])
+    assert rv[vehicle.XB] == pytest.approx(R * r[13])
+    assert np.isnan(rv[vehicle.ZU])      # vertical DOFs are not on the spring chain
+
+
+def test_mode_energy_shares_and_the_shuffle_reading():
+    e = driveline.mode_energy(driveline.default_model(), 5)
+    np.testing.assert_allclose(e.kinetic.sum(axis=0), 1.0)
+    np.testing.assert_allclose(e.strain.sum(axis=0), 1.0)
+    assert e.dominant(0, "kinetic", 1)[0][0] == "J6"          # the flywheel swings
+    assert e.dominant(2, "strain", 1)[0][0] == "k6"           # the clutch-damper mode
+
+
+def test_periodic_steady_state_plus_free_response_is_the_simulation():
+    """Two exact routes (DFT x G, and exp(At)) against the Runge-Kutta integration."""
+    m = _toy()
+    fs = 2000.0
+    t = np.arange(4000) / fs
+    rng = np.random.default_rng(3)
+    u = (np.sin(2 * np.pi * 5.0 * t) + 0.3 * np.sin(2 * np.pi * 17.5 * t)
+         + 0.05 * rng.normal(size=t.size))[None, :]
+    y_ss = driveline.periodic_steady_state(m, fs, u, input_dofs=[0])
+    # Started on the steady state, the simulation stays on it for a whole period ...
+    y = driveline.simulate(m, t, u, input_dofs=[0], y0=y_ss[:, 0], rtol=1e-9, atol=1e-13)
+    scale = np.abs(y_ss[2]).max()
+    assert np.abs(y[2] - y_ss[2]).max() < 2e-3 * scale
+    # ... and started from rest it differs exactly by the free response from -y_ss(0).
+    y_rest = driveline.simulate(m, t, u, input_dofs=[0], rtol=1e-9, atol=1e-13)
+    free = driveline.free_response(m, t, -y_ss[:, 0], [2])[0]
+    assert np.abs(y_rest[2] - (y_ss[2] + free)).max() < 2e-3 * scale
+
+
+def test_decay_time_constant_of_a_damped_oscillation():
+    t = np.linspace(0, 10, 20001)
+    x = np.exp(-t / 2.5) * np.cos(2 * np.pi * 4 * t)
+    assert driveline.decay_time_constant_s(t, x) == pytest.approx(2.5, rel=1e-3)
+    with pytest.raises(ValueError, match="do not decay"):
+        driveline.decay_time_constant_s(t, np.cos(2 * np.pi * 4 * t) * (1 + 0.01 * t))
+
+
+def test_engine_lines_and_their_names():
+    lines = driveline.excitation_lines_hz(3000.0, 100.0)
+    np.testing.assert_allclose(lines, [25, 50, 75, 100])
+    assert driveline.peak_origin(50.3, 3000.0, [50.72]).startswith("line 2")
+    assert "resonance 50.72" in driveline.peak_origin(50.3, 3000.0, [50.72])
+    assert driveline.peak_origin(37.0, 3000.0, [50.72]) == "-"
+    with pytest.raises(ValueError, match="rpm must be > 0"):
+        driveline.excitation_lines_hz(0.0)
