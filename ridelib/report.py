@@ -634,6 +634,7 @@ def export_page(nb, stem: str, *, frames: dict[str, str], registered: list[str])
                 "display_data", data={"text/html": _frames(frames, name)}))
             shown.append(name)
         cell.outputs = kept
+    _plain_when_untypesettable(nb)
     title = _title(nb, stem)
     page, _ = _exporter().from_notebook_node(nb, resources={"metadata": {"name": title}})
     extra = [
@@ -646,6 +647,21 @@ def export_page(nb, stem: str, *, frames: dict[str, str], registered: list[str])
     page = _typeset_math(page)
     page = page.replace("<main>", f"<main>\n{_NAV_START}{_NAV_END}", 1)
     return page
+
+
+def _plain_when_untypesettable(nb) -> None:
+    """Drop a LaTeX output (e.g. a sympy matrix) that mathtext cannot draw, in favour of its
+    plain-text version (sympy's pretty print), which reads better than TeX source."""
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            if "text/latex" not in data or "text/plain" not in data:
+                continue
+            text = data["text/latex"]
+            maths = [a or b or c or d for a, b, c, d in
+                     re.findall(f"{_DISPLAY_MATH.pattern}|{_INLINE_MATH.pattern}", text, re.S)]
+            if not maths or any(_math_svg(m, size_pt=11) is None for m in maths):
+                del data["text/latex"]
 
 
 def _frames(cache: dict, name: str) -> str:

@@ -403,3 +403,16 @@ def test_shown_figures_ignores_comments():
     src = 'x = 1\n# rl.widgets.show("a")\nrl.widgets.show("b", rpm=3)  # show("c")\nw.show( \'d\' )'
     assert report._shown_figures(src) == ["b"]
     assert report._shown_figures("rl.widgets.show('d')") == ["d"]
+
+
+def test_untypesettable_latex_falls_back_to_plain_text():
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("M")
+    matrix = {"text/latex": r"$\displaystyle \left[\begin{matrix}1 & 0\end{matrix}\right]$",
+              "text/plain": "Matrix([[1, 0]])"}
+    simple = {"text/latex": r"$\displaystyle x^{2}$", "text/plain": "x**2"}
+    cell.outputs = [nbformat.v4.new_output("execute_result", data=dict(d), execution_count=1)
+                    for d in (matrix, simple)]
+    nb.cells = [cell]
+    report._plain_when_untypesettable(nb)
+    assert [sorted(o.data) for o in cell.outputs] == [["text/plain"], ["text/latex", "text/plain"]]
