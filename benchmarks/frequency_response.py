@@ -58,8 +58,14 @@ def methods(model, rigid):
     free = FrequencyResponse(model, c.INPUTS, allow_rigid_body=rigid)
     free.BLAS_THREADS = None
     out[THREADS_FREE] = (free, "same evaluator, the BLAS left at its default threads")
-    out["direct_response"] = (lambda f: direct_response(model, f, c.INPUTS, states),
-                              "batched (K - w^2 M + iwC) X = R")
+    def direct(f, chunk=8192):
+        # In chunks: unchunked, N = 100 000 would build ~0.5 GB of (N, n, n) matrices.
+        G = np.empty((f.size, 2 * model.n_dof, len(c.INPUTS)), dtype=complex)
+        for s in range(0, f.size, chunk):
+            G[s:s + chunk] = direct_response(model, f[s:s + chunk], c.INPUTS, states)
+        return G
+
+    out["direct_response"] = (direct, "batched (K - w^2 M + iwC) X = R, 8192 per batch")
     sys_ct = _control_system(model, c.INPUTS)
 
     def control_default(f):
