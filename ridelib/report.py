@@ -224,7 +224,8 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
         print(f"[{i}/{len(paths)}] executing {p.name} ...", flush=True)
         t0 = time.perf_counter()
         nb = execute(p, record_timing=False)
-        atomic_write_text(p, nbformat.writes(nb) + "\n")
+        text = nbformat.writes(nb)
+        atomic_write_text(p, text if text.endswith("\n") else text + "\n")  # as nbformat.write
         print(f"      {p.name} written in {time.perf_counter() - t0:.1f} s", flush=True)
     print(f"executed {len(paths)} notebook(s) in {time.perf_counter() - t_all:.1f} s")
     return paths
@@ -970,7 +971,13 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
         (tmp / "summary.json").chmod(0o644)
 
         digest = _code_and_data_digest()
-        state = {"schema": BUILD_SCHEMA, "notebooks": {}}
+        state = {"schema": BUILD_SCHEMA, "notebooks": {},
+                 "figures": {"digest": digest, "names": fig_names}}
+        # the figure files depend on ridelib and data only: reuse them when those are unchanged
+        old_figs = old_state.get("figures", {})
+        reuse_figs = (old_figs.get("digest") == digest and old_figs.get("names") == fig_names
+                      and all((out / "figures" / f"{f}.{ext}").is_file()
+                              for f in fig_names for ext in ("png", "pdf")))
         built, frames_cache = {}, {}
         n = len(nb_paths)
         print(f"== {n} notebook(s) from {nb_paths[0].parent if nb_paths else '-'}", flush=True)
@@ -992,7 +999,12 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
                       for it in plan if it["reuse"] is None}
             # drawing work for the main thread while the kernels run, in the order needed
             jobs = [("frames", f) for fs in needed.values() for f in fs]
-            jobs += [("file", f) for f in fig_names]
+            if reuse_figs:
+                for f in fig_names:
+                    for ext in ("png", "pdf"):
+                        shutil.copy2(out / "figures" / f"{f}.{ext}", tmp / "figures")
+            else:
+                jobs += [("file", f) for f in fig_names]
             t_files = 0.0
 
             def do_job():
@@ -1044,7 +1056,7 @@ def build(out="reports", force: bool = False, *, notebooks_dir=None, sections=No
         finally:
             runner.close()
         print(f"== {len(fig_names)} figure file(s) in {out / 'figures'} "
-              f"({t_files:.1f} s)", flush=True)
+              + ("(unchanged, reused)" if reuse_figs else f"({t_files:.1f} s)"), flush=True)
 
         titles = [(f, t) for f, t, _ in pages]
         for j, (page_name, _t, _s) in enumerate(pages):

@@ -203,6 +203,7 @@ def _pin_digest(monkeypatch, out: Path, nb_dir: Path) -> None:
     state = json.loads((out / ".build.json").read_text())
     for stem, entry in state["notebooks"].items():
         entry["hash"] = report.input_hash(nb_dir / f"{stem}.ipynb", "pinned")
+    state["figures"]["digest"] = "pinned"
     (out / ".build.json").write_text(json.dumps(state))
 
 
@@ -231,6 +232,7 @@ def test_unchanged_notebooks_are_reused(report_copy, monkeypatch):
     assert "01_alpha.ipynb: unchanged, skipped" in log
     assert "02_beta.ipynb: unchanged, skipped" in log
     assert "executing" not in log
+    assert "figure file(s)" in log and "(unchanged, reused)" in log
     assert (out / "01_alpha.html").read_text(encoding="utf-8") == old_alpha
     assert json.loads((out / "bench.json").read_text()) == {"kept": True}  # not ours: kept
 
@@ -248,6 +250,7 @@ def test_unchanged_notebooks_are_reused(report_copy, monkeypatch):
 
     log = build_quiet(out, nb_dir, force=True)
     assert "02_beta.ipynb: executing" in log and "skipped" not in log
+    assert "(unchanged, reused)" not in log  # --force redraws the figure files too
 
 
 def test_digest_tracks_code_and_data(tmp_path):
