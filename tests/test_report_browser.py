@@ -178,3 +178,13 @@ def test_repo_report_in_browser(browser, page_path):
     if page_path is None:
         pytest.skip(f"no {REPO_REPORT}/index.html: run `make report` first")
     check_page(browser, page_path, REPO_REPORT / "screenshots", every_position=False)
+
+
+def test_missing_browser_skips_locally_and_fails_on_ci(monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="apt-get install chromium"):
+        _need(False, "no chromium")
+    monkeypatch.setenv("CI", "1")
+    with pytest.raises(pytest.fail.Exception, match="CI is set"):
+        _need(False, "no chromium")
+    _need(True, "present")  # no-op
