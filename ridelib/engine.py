@@ -309,7 +309,6 @@ def _model_pressure(phi, cidx, heat_j, soc_deg, geom: EngineGeometry, cyc: Cycle
     nc, ne = cyc.compression_exponent, cyc.expansion_exponent
     evo = cyc.exhaust_valve_opening_deg
     v_bdc = geom.swept_volume_m3 + geom.clearance_volume_m3
-    V = geom.volume(phi)
 
     # Combustion + expansion, soc..evo: first law with a polytropic exponent,
     #   d(p V^n)/dphi = (n - 1) V^(n-1) dQ/dphi   (integrating factor; Q from Wiebe)
@@ -332,19 +331,31 @@ def _model_pressure(phi, cidx, heat_j, soc_deg, geom: EngineGeometry, cyc: Cycle
     tab_y = (p_s * v_s**ne)[:, None] + (ne - 1) * heat_j[:, None] * cum  # = p V^ne
     p_evo = tab_y[:, -1] / tab_v[:, -1] ** ne
 
-    soc = soc_deg[cidx]
-    f = np.clip((phi - soc) / span[cidx], 0.0, 1.0) * (n_table - 1)
+    # Each sample is in one stroke: evaluate only that stroke's formula there (the same
+    # element-wise arithmetic as evaluating all four and selecting, at a quarter of the cost).
+    out = np.empty(phi.shape)
+    intake = phi < -180.0
+    comp = ~intake & (phi < soc_deg[cidx])
+    burn = ~intake & ~comp & (phi < evo)
+    exh = ~(intake | comp | burn)
+
+    ph = phi[intake]
+    out[intake] = pman + (pexh - pman) * np.exp(-(((ph + 360.0) / cyc.overlap_width_deg) ** 2))
+
+    out[comp] = pman * (v_bdc / geom.volume(phi[comp])) ** nc
+
+    ph, c = phi[burn], cidx[burn]
+    f = np.clip((ph - soc_deg[c]) / span[c], 0.0, 1.0) * (n_table - 1)
     i0 = np.minimum(f.astype(np.intp), n_table - 2)
     w = f - i0
-    y_burn = tab_y[cidx, i0] * (1 - w) + tab_y[cidx, i0 + 1] * w
+    y_burn = tab_y[c, i0] * (1 - w) + tab_y[c, i0 + 1] * w
+    out[burn] = y_burn / geom.volume(ph) ** ne
 
-    p_intake = pman + (pexh - pman) * np.exp(-(((phi + 360.0) / cyc.overlap_width_deg) ** 2))
-    p_comp = pman * (v_bdc / V) ** nc
-    p_burn = y_burn / V**ne
+    ph, c = phi[exh], cidx[exh]
     v_evo = geom.volume(evo)
-    p_exh = pexh + (p_evo[cidx] * (v_evo / V) ** ne - pexh) * np.exp(
-        -(((phi - evo) / cyc.blowdown_width_deg) ** 2))
-    return np.select([phi < -180.0, phi < soc, phi < evo], [p_intake, p_comp, p_burn], p_exh)
+    out[exh] = pexh + (p_evo[c] * (v_evo / geom.volume(ph)) ** ne - pexh) * np.exp(
+        -(((ph - evo) / cyc.blowdown_width_deg) ** 2))
+    return out
 
 
 def cycle_pressure(angle_deg, *, heat_release_j: float | None = None,
@@ -437,6 +448,25 @@ def _seed_rng(seed: int, rpm: float) -> np.random.Generator:
     return np.random.default_rng([int(seed), int(round(rpm))])
 
 
+def _unwrapped_angles(t_s, rpm: float, geom: EngineGeometry, cyc: CycleModel) -> np.ndarray:
+    """Unwrapped local crank angle (deg) of cylinders 1..4 at times ``t_s``: (4, n)."""
+    phi1 = cyc.crank_angle_at_start_deg + 6.0 * rpm * t_s
+    return phi1[None, :] - geom.phase_deg()[:, None]
+
+
+def _cycle_draws(rng: np.random.Generator, n_cyc: int, geom: EngineGeometry,
+                 cyc: CycleModel) -> tuple[np.ndarray, np.ndarray]:
+    """Heat release (J) and combustion start (deg) of each cylinder and cycle: (4, n_cyc)."""
+    z_heat = rng.standard_normal((4, n_cyc))
+    z_soc = rng.standard_normal((4, n_cyc))
+    heat = (cyc.heat_release_j(geom) * np.asarray(cyc.cylinder_heat_factor)[:, None]
+            * (1 + cyc.cycle_heat_cov * z_heat))
+    soc = (cyc.combustion_start_deg + np.asarray(cyc.cylinder_phase_offset_deg)[:, None]
+           + cyc.cycle_phase_std_deg * z_soc)
+    soc = np.minimum(soc, cyc.exhaust_valve_opening_deg - cyc.burn_duration_deg)
+    return np.maximum(heat, 0.0), soc
+
+
 def synthetic_trace(rpm: float, seed: int | None = None, *,
                     geom: EngineGeometry | None = None, cyc: CycleModel | None = None,
                     noise: bool = True) -> PressureTrace:
@@ -474,19 +504,11 @@ def synthetic_trace(rpm: float, seed: int | None = None, *,
     decim = int(round(cyc.raw_sample_rate_hz / cyc.sample_rate_hz))
     n_out = int(round(cyc.duration_s * cyc.sample_rate_hz))
     t_raw = np.arange(n_out * decim) / cyc.raw_sample_rate_hz
-    phi1 = cyc.crank_angle_at_start_deg + 6.0 * rpm * t_raw
-    psi = phi1[None, :] - geom.phase_deg()[:, None]            # (4, n) unwrapped
+    psi = _unwrapped_angles(t_raw, rpm, geom, cyc)
     cycle = np.floor((psi + 360.0) / 720.0).astype(np.intp)
     c0 = cycle.min()
     n_cyc = cycle.max() - c0 + 1
-    z_heat = rng.standard_normal((4, n_cyc))
-    z_soc = rng.standard_normal((4, n_cyc))
-    heat = (cyc.heat_release_j(geom) * np.asarray(cyc.cylinder_heat_factor)[:, None]
-            * (1 + cyc.cycle_heat_cov * z_heat))
-    soc = (cyc.combustion_start_deg + np.asarray(cyc.cylinder_phase_offset_deg)[:, None]
-           + cyc.cycle_phase_std_deg * z_soc)
-    soc = np.minimum(soc, cyc.exhaust_valve_opening_deg - cyc.burn_duration_deg)
-    heat = np.maximum(heat, 0.0)
+    heat, soc = _cycle_draws(rng, n_cyc, geom, cyc)
     cidx = (cycle - c0) + n_cyc * np.arange(4)[:, None]          # flat (cylinder, cycle) index
     p = _model_pressure(_wrap(psi).ravel(), cidx.ravel(), heat.ravel(), soc.ravel(), geom,
                         cyc).reshape(4, -1)
@@ -504,6 +526,53 @@ def synthetic_trace(rpm: float, seed: int | None = None, *,
     }
     return PressureTrace(rpm, np.arange(n_out) / cyc.sample_rate_hz, p,
                          cyc.crank_angle_at_start_deg, meta, "cycle model")
+
+
+#: Nodes of the per-cycle combustion table of the preview route (the full route: 1441, i.e.
+#: 0.104 deg at a 150 deg combustion span; 241 is 0.63 deg, well under a 10 kHz sample at
+#: 800 rpm, 0.48 deg).
+PREVIEW_TABLE_POINTS = 241
+
+
+def preview_trace(rpm: float) -> PressureTrace:
+    """Fast approximation of :func:`synthetic_trace` (default seed) for the sliders.
+
+    The same cycle model with the same random cycle-to-cycle draws (heat release, start of
+    combustion per cylinder and cycle, from the same seeded generator), evaluated directly at
+    ``sample_rate_hz`` (the output instants of the full route), without the measurement
+    noise and its low-pass filter, and with a :data:`PREVIEW_TABLE_POINTS`-node combustion
+    table. About 10x cheaper than the full route (which evaluates 4 x 80 000 samples at
+    ``raw_sample_rate_hz``, adds noise and filters it: 40-80 ms). :func:`trace` uses it for
+    speeds other than the shipped 1000/2000/3000 rpm; ``tests/test_engine_preview.py``
+    measures the difference to the full route (engine-order lines of the torque spectrum,
+    mean torque, peak pressure).
+    """
+    rpm = _check_rpm(rpm)
+    geom, cyc = geometry(), cycle_model()
+    rng = _seed_rng(cyc.seed, rpm)
+    decim = int(round(cyc.raw_sample_rate_hz / cyc.sample_rate_hz))
+    n_out = int(round(cyc.duration_s * cyc.sample_rate_hz))
+    # The cycles spanned by the full route's raw grid (its first and last sample) fix how
+    # many draws it takes from the generator: take the same number, get the same draws.
+    ends = _unwrapped_angles(np.arange(n_out * decim)[[0, -1]] / cyc.raw_sample_rate_hz,
+                             rpm, geom, cyc)
+    c_ends = np.floor((ends + 360.0) / 720.0).astype(np.intp)
+    c0 = c_ends.min()
+    n_cyc = c_ends.max() - c0 + 1
+    heat, soc = _cycle_draws(rng, n_cyc, geom, cyc)
+    t = np.arange(n_out) / cyc.sample_rate_hz
+    psi = _unwrapped_angles(t, rpm, geom, cyc)
+    cidx = (np.floor((psi + 360.0) / 720.0).astype(np.intp) - c0) + n_cyc * np.arange(4)[:, None]
+    p = _model_pressure(_wrap(psi).ravel(), cidx.ravel(), heat.ravel(), soc.ravel(), geom, cyc,
+                        n_table=PREVIEW_TABLE_POINTS).reshape(4, -1)
+    meta = {
+        "synthetic": True, "rpm": rpm, "seed": cyc.seed, "sample_rate_hz": cyc.sample_rate_hz,
+        "crank_angle_at_start_deg": cyc.crank_angle_at_start_deg,
+        "model": "ridelib.engine.preview_trace (single-zone, polytropic, Wiebe; no noise)",
+        "route": "preview", "nominal_heat_release_j": cyc.heat_release_j(geom), "noise": False,
+        **{f.name: getattr(cyc, f.name) for f in dataclasses.fields(cyc)},
+    }
+    return PressureTrace(rpm, t, p, cyc.crank_angle_at_start_deg, meta, "cycle model")
 
 
 # --------------------------------------------------------------------------- trace files
@@ -701,7 +770,12 @@ def shipped_trace(rpm: int) -> PressureTrace:
 
 
 def trace(rpm: float) -> PressureTrace:
-    """Pressure trace at ``rpm``: the shipped file at the paper's speeds, else the model."""
+    """Pressure trace at ``rpm``: the shipped file at the paper's speeds, else the model.
+
+    At other speeds this is :func:`preview_trace` (the cycle model without measurement noise
+    and filter, a coarser combustion table: an approximation of :func:`synthetic_trace`,
+    its difference measured in ``tests/test_engine_preview.py``), cached per 0.1 rpm.
+    """
     rpm = _check_rpm(rpm)
     if rpm in PAPER_RPM and trace_file(int(rpm)).exists():
         return shipped_trace(int(rpm))
@@ -710,7 +784,7 @@ def trace(rpm: float) -> PressureTrace:
 
 @functools.lru_cache(maxsize=32)
 def _model_trace(rpm: float) -> PressureTrace:
-    return synthetic_trace(rpm)
+    return preview_trace(rpm)
 
 
 # --------------------------------------------------------------------------- excitation
@@ -814,8 +888,17 @@ def _excitation_cached(rpm: float) -> Excitation:
 def excitation(rpm: float) -> Excitation:
     """Fluctuating cylinder torques T_f,1..4(t) at ``rpm`` (800..6000), cached.
 
-    Uses the shipped synthetic trace at 1000/2000/3000 rpm and the cycle model (same seed
-    logic) at other speeds; exact slider-crank torques (Eq. 2-4 without the r/l truncation).
+    Uses the shipped synthetic trace at 1000/2000/3000 rpm (exact). At other speeds the
+    pressure comes from :func:`preview_trace`: the cycle model with the same seeded
+    cycle-to-cycle draws as :func:`synthetic_trace`, but **approximated** for slider speed
+    (evaluated at 10 kHz without the measurement noise and its filter, coarser combustion
+    table; ~5 ms instead of 40-80 ms). Its difference to the full route is measured in
+    ``tests/test_engine_preview.py``: the lines k x rpm/120 of the total torque spectrum of
+    at least 10 % of the largest agree within 0.5 %, every line within 0.5 % of the largest
+    (the small half-order lines differ by the left-out measurement noise), the mean torque
+    within 0.1 %, the peak pressure within 0.5 %. For the full route at any speed use
+    ``excitation_from_trace(synthetic_trace(rpm))``.
+    Exact slider-crank torques (Eq. 2-4 without the r/l truncation).
     The sample rate is :data:`TORQUE_FS_HZ`. Results are cached per speed rounded to 0.1 rpm
     and read-only.
     """

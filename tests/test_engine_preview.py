@@ -1,0 +1,73 @@
+"""The slider route of the engine excitation (``engine.preview_trace``) against the full one.
+
+At speeds other than the shipped 1000/2000/3000 rpm, ``engine.trace`` / ``excitation`` use the
+preview route (no measurement noise and filter, a coarser combustion table). These tests
+measure and print its difference to ``engine.synthetic_trace`` and bound it.
+"""
+
+import numpy as np
+import pytest
+
+from ridelib import engine, spectra
+
+PREVIEW_RPM = (800.0, 2550.0, 4850.0)
+
+
+def _lines(tr):
+    """Flat-top amplitudes (N m) of the total torque at k x rpm/120 up to 200 Hz."""
+    ex = engine.excitation_from_trace(tr)
+    f, X, _ = spectra.windowed_fft(ex.total_torque_nm - ex.total_torque_nm.mean(), ex.fs_hz)
+    f_cyc = tr.rpm / 120.0
+    k = np.arange(1, int(200.0 / f_cyc) + 1)
+    return np.abs(X)[np.argmin(np.abs(f[None, :] - k[:, None] * f_cyc), axis=1)]
+
+
+@pytest.mark.parametrize("rpm", PREVIEW_RPM)
+def test_preview_route_matches_full_route(rpm):
+    full, fast = engine.synthetic_trace(rpm), engine.preview_trace(rpm)
+    assert fast.time_s.shape == full.time_s.shape and fast.pressure_pa.shape == (4, 20000)
+    lf, lp = _lines(full), _lines(fast)
+    big = lf >= 0.1 * lf.max()
+    rel_big = np.max(np.abs(lp - lf)[big] / lf[big])
+    abs_all = np.max(np.abs(lp - lf)) / lf.max()
+    mf = engine.cylinder_torques(full).mean_nm().sum()
+    mp = engine.cylinder_torques(fast).mean_nm().sum()
+    pf, pp = full.pressure_pa.max(), fast.pressure_pa.max()
+    print(f"\n{rpm:g} rpm preview vs full: lines >= 10 % of the largest within "
+          f"{100 * rel_big:.3g} %, every line within {100 * abs_all:.3g} % of the largest, "
+          f"mean torque {100 * abs(mp - mf) / mf:.3g} %, peak pressure "
+          f"{100 * abs(pp - pf) / pf:.3g} %")
+    # the large lines (the firing orders) within 0.5 %; the small half-order lines differ
+    # by the measurement noise the preview leaves out (a fraction of a N m per bin)
+    assert rel_big < 0.005
+    assert abs_all < 0.005
+    assert abs(mp - mf) < 1e-3 * mf
+    assert abs(pp - pf) < 5e-3 * pf
+
+
+def test_preview_route_is_the_noise_free_model_at_full_table():
+    # Same draws and instants as the full route: with the full combustion table it equals
+    # synthetic_trace(noise=False) exactly, so the only differences are noise, filter, table.
+    rpm = 2550.0
+    nf = engine.synthetic_trace(rpm, noise=False)
+    saved = engine.PREVIEW_TABLE_POINTS
+    try:
+        engine.PREVIEW_TABLE_POINTS = 1441
+        fine = engine.preview_trace(rpm)
+    finally:
+        engine.PREVIEW_TABLE_POINTS = saved
+    np.testing.assert_array_equal(fine.pressure_pa, nf.pressure_pa)
+    coarse = engine.preview_trace(rpm)
+    rel = np.max(np.abs(coarse.pressure_pa - fine.pressure_pa)) / fine.pressure_pa.max()
+    print(f"\ncombustion table {engine.PREVIEW_TABLE_POINTS} vs 1441 nodes: max |dp| "
+          f"{rel:.2g} of the peak pressure")
+    assert rel < 1e-3
+
+
+def test_shipped_speeds_keep_the_shipped_traces():
+    for rpm in engine.PAPER_RPM:
+        assert engine.trace(rpm) is engine.shipped_trace(rpm)
+        assert engine.trace(rpm).meta.get("route") != "preview"
+    assert engine.trace(2550).meta["route"] == "preview"
+    with pytest.raises(ValueError, match="rpm"):
+        engine.preview_trace(7000)
