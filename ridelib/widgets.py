@@ -116,10 +116,38 @@ def get(name: str) -> SliderFigure:
     return figs[name]
 
 
+#: Axes positions (figure fractions, one per ``fig.axes``) of each figure as constrained
+#: layout placed them on its first draw in this session. Later draws reuse them: the
+#: constrained-layout solve (tick and text extents of every axis) is most of a redraw, and a
+#: slider move changes numbers, not the figure's structure. Also keeps frames from jittering.
+_LAYOUTS: dict[str, list] = {}
+
+
+def _fix_layout(name: str, fig) -> None:
+    """Place ``fig``'s axes at the layout cached for ``name``, computing it if needed.
+
+    The first time (or when the draw made a different number of axes, e.g. a colorbar only
+    at some values) constrained layout is run once and its positions cached; either way the
+    figure leaves with no layout engine, so its own draws do not solve the layout again.
+    """
+    cached = _LAYOUTS.get(name)
+    if cached is None or len(cached) != len(fig.axes):
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            engine.execute(fig)
+        cached = [ax.get_position(original=True) for ax in fig.axes]
+        _LAYOUTS[name] = cached
+    else:
+        for ax, pos in zip(fig.axes, cached, strict=True):
+            ax.set_position(pos, which="both")
+    fig.set_layout_engine("none")
+
+
 def render(name: str, **values):
     """Draw figure ``name`` on a new figure; return (fig, status).
 
-    Sliders not given in ``values`` take their start values.
+    Sliders not given in ``values`` take their start values. The axes positions come from
+    constrained layout at this figure's first render and are then fixed (see ``_LAYOUTS``).
     """
     from .plotting import new_axes
 
@@ -132,6 +160,7 @@ def render(name: str, **values):
     fig, axes = new_axes(1, spec.ncols, figsize=spec.figsize)
     axes = list(axes) if spec.ncols > 1 else [axes]
     status = spec.draw(axes, **values)
+    _fix_layout(name, fig)
     return fig, status
 
 
@@ -182,6 +211,7 @@ def show(name: str, **initial):
         for ax in fig.axes:
             ax.clear()
         msg = spec.draw(axes, **{k: w.value for k, w in widgets.items()})
+        _fix_layout(name, fig)
         with out:
             out.clear_output(wait=True)
             display(fig)
