@@ -89,8 +89,34 @@ def front_2d(s: beyond.Sweep) -> np.ndarray:
     ok = _feasible(s).ravel()
     pts = np.column_stack([s.a_w_m_s2.ravel(), s.tyre_load_ratio.ravel()])
     mask = np.zeros(ok.size, dtype=bool)
-    mask[np.flatnonzero(ok)] = beyond.pareto_mask(pts[ok])
+    mask[np.flatnonzero(ok)] = pareto_mask_2d(pts[ok])
     return mask.reshape(s.a_w_m_s2.shape)
+
+
+def pareto_mask_2d(points) -> np.ndarray:
+    """:func:`ridelib.beyond.pareto_mask` for two criteria in O(n log n) (same result).
+
+    Sorted by (first, second) criterion, a point is dominated exactly when some point
+    strictly before its group of equal points has a second criterion <= its own (equal
+    points do not dominate each other). The all-pairs test costs ~0.1 s at the slider's
+    1296 designs; this, ~0.3 ms.
+    """
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"points must be an (n, 2) array, got shape {p.shape}")
+    if p.shape[0] == 0:
+        return np.zeros(0, dtype=bool)
+    order = np.lexsort((p[:, 1], p[:, 0]))
+    a, b = p[order, 0], p[order, 1]
+    new_group = np.ones(a.size, dtype=bool)
+    new_group[1:] = (a[1:] != a[:-1]) | (b[1:] != b[:-1])
+    idx = np.arange(a.size)
+    group_start = np.maximum.accumulate(np.where(new_group, idx, 0))
+    run_min = np.concatenate([[np.inf], np.minimum.accumulate(b)])  # min of b[:i] at i
+    dominated = run_min[group_start] <= b
+    keep = np.empty(a.size, dtype=bool)
+    keep[order] = ~dominated
+    return keep
 
 
 def plot_carpet(ax, s: beyond.Sweep, opt: beyond.Optimum | None = None,
