@@ -273,6 +273,38 @@ class Sweep:
                                 self.travel_rms_m.ravel(), sd.ravel()])
 
 
+#: Grids up to this many (ks, cs) designs keep their |H|^2 on the quadrature grid in a cache
+#: (1296 designs x 576 nodes x 3 gains = 18 MB): they do not depend on speed or road, so a
+#: slider move re-weights them instead of re-evaluating the transfer functions.
+_GAIN_CACHE_MAX_DESIGNS = 1600
+
+
+def _chunk_gains(ks, cs, i0: int, c_sky: float, car, chunk: int):
+    """|H|^2 of body acceleration, travel and tyre force for ks rows i0..i0+chunk."""
+    f = _quadrature()[0]
+    k = ks[i0:i0 + chunk, None, None]
+    c = cs[None, :, None]
+    if c_sky == 0.0:
+        grid_car = dataclasses.replace(car, ks_n_per_m=k, cs_ns_per_m=c)
+        h = quarter_car.transfer_functions(f, grid_car)
+        acc, trav, force = h["body_acceleration"], h["suspension_travel"], h["tyre_force"]
+    else:
+        _, _, acc, trav, force = _skyhook.transfer_functions(
+            2 * np.pi * f, car.ms_kg, car.mu_kg, k, c, c_sky, car.kt_n_per_m)
+    return np.abs(acc) ** 2, np.abs(trav) ** 2, np.abs(force) ** 2
+
+
+@functools.lru_cache(maxsize=4)
+def _sweep_gains(ks_bytes: bytes, cs_bytes: bytes, c_sky: float, car, chunk: int) -> tuple:
+    """:func:`_chunk_gains` of every chunk of a (small) grid, cached (read-only arrays)."""
+    ks, cs = np.frombuffer(ks_bytes), np.frombuffer(cs_bytes)
+    out = tuple(_chunk_gains(ks, cs, i0, c_sky, car, chunk) for i0 in range(0, ks.size, chunk))
+    for arrs in out:
+        for a in arrs:
+            a.setflags(write=False)
+    return out
+
+
 def sweep(ks_n_per_m, cs_ns_per_m, speed_kmh: float = ride.PAPER_SPEED_KMH,
           road: str = ride.PAPER_ROAD, *, c_sky_ns_per_m: float = 0.0,
           car: quarter_car.QuarterCar | None = None, chunk: int = 8) -> Sweep:
@@ -311,25 +343,20 @@ def sweep(ks_n_per_m, cs_ns_per_m, speed_kmh: float = ride.PAPER_SPEED_KMH,
     wk2 = np.abs(iso97.weighting(f, "vertical")) ** 2
     fdp = iso2631.boundary(axis="vertical", exposure="4 h")
     static = (car.ms_kg + car.mu_kg) * G_M_S2
-    omega = 2 * np.pi * f
     shape = (ks.size, cs.size)
     a_w, fdp_r, tyre, travel = (np.empty(shape) for _ in range(4))
-    for i0 in range(0, ks.size, chunk):
-        k = ks[i0:i0 + chunk, None, None]
-        c = cs[None, :, None]
-        if c_sky_ns_per_m == 0.0:
-            grid_car = dataclasses.replace(car, ks_n_per_m=k, cs_ns_per_m=c)
-            h = quarter_car.transfer_functions(f, grid_car)
-            acc, trav, force = h["body_acceleration"], h["suspension_travel"], h["tyre_force"]
-        else:
-            _, _, acc, trav, force = _skyhook.transfer_functions(
-                omega, car.ms_kg, car.mu_kg, k, c, float(c_sky_ns_per_m), car.kt_n_per_m)
-        p_acc = np.abs(acc) ** 2 * s_y
+    if ks.size * cs.size <= _GAIN_CACHE_MAX_DESIGNS:  # the slider's grid: cached gains
+        gains = _sweep_gains(ks.tobytes(), cs.tobytes(), float(c_sky_ns_per_m), car, chunk)
+    else:  # large grids: chunk by chunk, bounded memory
+        gains = (_chunk_gains(ks, cs, i0, float(c_sky_ns_per_m), car, chunk)
+                 for i0 in range(0, ks.size, chunk))
+    for i0, (acc2, trav2, force2) in zip(range(0, ks.size, chunk), gains, strict=True):
+        p_acc = acc2 * s_y
         sl = slice(i0, i0 + chunk)
         a_w[sl] = np.sqrt(p_acc @ (w * wk2))
         fdp_r[sl] = np.max(np.sqrt(p_acc @ Wb.T) / fdp, axis=-1)
-        tyre[sl] = np.sqrt((np.abs(force) ** 2 * s_y) @ w) / static
-        travel[sl] = np.sqrt((np.abs(trav) ** 2 * s_y) @ w)
+        tyre[sl] = np.sqrt((force2 * s_y) @ w) / static
+        travel[sl] = np.sqrt((trav2 * s_y) @ w)
     f_body = quarter_car.natural_frequencies_hz(dataclasses.replace(car, ks_n_per_m=ks))[0]
     return Sweep(ks, cs, float(c_sky_ns_per_m), float(speed_kmh), rc.name, a_w, fdp_r, tyre,
                  travel, np.asarray(f_body), car.ms_kg * G_M_S2 / ks)

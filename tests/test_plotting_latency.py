@@ -40,3 +40,17 @@ def test_fixed_layout_reuses_the_first_positions():
     fig.canvas.draw()  # no layout engine runs on the draw: positions stay
     assert [ax.get_position().bounds for ax in fig.axes] == first
     plt.close(fig)
+
+
+def test_sweep_gain_cache_gives_the_uncached_numbers(monkeypatch):
+    ks, cs = np.geomspace(1e4, 1e5, 5), np.geomspace(3e2, 5e3, 4)
+    for c_sky in (0.0, 1500.0):
+        cached = beyond.sweep(ks, cs, 100, "good", c_sky_ns_per_m=c_sky, chunk=2)
+        with monkeypatch.context() as m:
+            m.setattr(beyond, "_GAIN_CACHE_MAX_DESIGNS", 0)
+            direct = beyond.sweep(ks, cs, 100, "good", c_sky_ns_per_m=c_sky, chunk=2)
+        for key in ("a_w_m_s2", "fdp_ratio", "tyre_load_ratio", "travel_rms_m"):
+            np.testing.assert_array_equal(getattr(cached, key), getattr(direct, key))
+    # another speed and road re-weight the same cached gains
+    assert beyond.sweep(ks, cs, 60, "poor").a_w_m_s2.shape == (5, 4)
+    assert beyond._sweep_gains.cache_info().hits >= 1
