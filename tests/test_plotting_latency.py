@@ -52,5 +52,5 @@ def test_sweep_gain_cache_gives_the_uncached_numbers(monkeypatch):
         for key in ("a_w_m_s2", "fdp_ratio", "tyre_load_ratio", "travel_rms_m"):
             np.testing.assert_array_equal(getattr(cached, key), getattr(direct, key))
     # another speed and road re-weight the same cached gains
-    assert beyond.sweep(ks, cs, 60, "poor").a_w_m_s2.shape == (5, 4)
+    assert beyond.sweep(ks, cs, 60, "poor", chunk=2).a_w_m_s2.shape == (5, 4)
     assert beyond._sweep_gains.cache_info().hits >= 1
