@@ -161,7 +161,32 @@ def render(name: str, **values):
     axes = list(axes) if spec.ncols > 1 else [axes]
     status = spec.draw(axes, **values)
     _fix_layout(name, fig)
+    _share_mathtext_cache(fig)
     return fig, status
+
+
+_MATHTEXT_PARSERS: dict = {}
+
+
+def _share_mathtext_cache(fig) -> None:
+    """Give the Agg renderer of ``fig`` one session-wide mathtext parser.
+
+    Every new Agg renderer makes its own ``MathTextParser``, whose parse cache is keyed on
+    the parser, so each new figure re-parses every mathtext string (the log axes' tick
+    labels ``10^k``, unit labels): ~20 % of a redraw of the log-scale figures. The parse
+    depends only on the string, font and dpi (all in the cache key), so sharing is safe.
+    Only the renderer at the figure's own dpi is affected (``savefig`` at another dpi makes
+    a fresh one).
+    """
+    get = getattr(fig.canvas, "get_renderer", None)
+    if get is None:
+        return
+    renderer = get()
+    parser = getattr(renderer, "mathtext_parser", None)
+    if parser is None:
+        return
+    key = (type(renderer), getattr(parser, "_output_type", None))
+    renderer.mathtext_parser = _MATHTEXT_PARSERS.setdefault(key, parser)
 
 
 def _make_widget(key, s):

@@ -54,3 +54,18 @@ def test_sweep_gain_cache_gives_the_uncached_numbers(monkeypatch):
     # another speed and road re-weight the same cached gains
     assert beyond.sweep(ks, cs, 60, "poor", chunk=2).a_w_m_s2.shape == (5, 4)
     assert beyond._sweep_gains.cache_info().hits >= 1
+
+
+def test_renders_share_one_mathtext_parser_and_draw_the_same(monkeypatch):
+    fig1, _ = widgets.render("fig4a_gear", gear_ratio=0.8)
+    fig1.canvas.draw()
+    fig2, _ = widgets.render("fig4a_gear", gear_ratio=0.8)
+    fig2.canvas.draw()
+    assert fig1.canvas.get_renderer().mathtext_parser is fig2.canvas.get_renderer().mathtext_parser
+    shared = np.asarray(fig2.canvas.buffer_rgba()).copy()
+    monkeypatch.setattr(widgets, "_share_mathtext_cache", lambda fig: None)
+    fig3, _ = widgets.render("fig4a_gear", gear_ratio=0.8)
+    fig3.canvas.draw()
+    np.testing.assert_array_equal(np.asarray(fig3.canvas.buffer_rgba()), shared)
+    for f in (fig1, fig2, fig3):
+        plt.close(f)
