@@ -229,13 +229,18 @@ def show(name: str, **initial):
     status = W.HTML()
     fig, axes = new_axes(1, spec.ncols, figsize=spec.figsize)
     plt.close(fig)  # displayed through `out` on every redraw, not by the inline backend
-    axes = list(axes) if spec.ncols > 1 else [axes]
+    state = {"axes": list(axes) if spec.ncols > 1 else [axes], "drawn": False}
 
     def redraw(_change=None):
         t0 = time.perf_counter()
-        for ax in fig.axes:
-            ax.clear()
-        msg = spec.draw(axes, **{k: w.value for k, w in widgets.items()})
+        if state["drawn"]:
+            # A clean figure each time (``ax.clear()`` would keep the colorbar axes a draw
+            # adds, one more per move); the layout is the one fixed at the first draw.
+            fig.clear()
+            new = fig.subplots(1, spec.ncols)
+            state["axes"] = list(new) if spec.ncols > 1 else [new]
+        state["drawn"] = True
+        msg = spec.draw(state["axes"], **{k: w.value for k, w in widgets.items()})
         _fix_layout(name, fig)
         with out:
             out.clear_output(wait=True)
@@ -246,4 +251,6 @@ def show(name: str, **initial):
     for w in widgets.values():
         w.observe(redraw, names="value")
     redraw()
-    return W.VBox([*widgets.values(), out, status])
+    box = W.VBox([*widgets.values(), out, status])
+    box.figure = fig  # for tests and for saving the current view
+    return box

@@ -69,3 +69,18 @@ def test_renders_share_one_mathtext_parser_and_draw_the_same(monkeypatch):
     np.testing.assert_array_equal(np.asarray(fig3.canvas.buffer_rgba()), shared)
     for f in (fig1, fig2, fig3):
         plt.close(f)
+
+
+def test_show_redraws_on_a_clean_figure_with_the_fixed_layout():
+    pytest.importorskip("ipywidgets")
+    box = widgets.show("tradeoff")
+    fig = box.figure
+    n_axes = len(fig.axes)  # carpet, front, colorbar
+    first = [ax.get_position().bounds for ax in fig.axes]
+    speed = next(w for w in box.children if getattr(w, "description", "") == "speed (km/h)")
+    for v in (100, 120, 60):
+        speed.value = v
+        assert len(fig.axes) == n_axes
+        assert [ax.get_position().bounds for ax in fig.axes] == first
+    assert "redraw" in box.children[-1].value
+    plt.close(fig)
