@@ -117,7 +117,12 @@ def draw_fig2(axes, rpm):
     """Fig. 2 at any speed: cylinder 1 pressure over the 2 s record."""
     tr = engine.trace(rpm)
     plot_pressure(axes[0], tr)
-    src = "shipped synthetic trace" if tr.source != "cycle model" else "cycle model in memory"
+    if tr.source != "cycle model":
+        src = "shipped synthetic trace"
+    elif tr.meta.get("route") == "preview":
+        src = "cycle model, noise-free preview"  # engine.preview_trace
+    else:
+        src = "cycle model in memory"
     axes[0].set_title(f"Fig. 2: cylinder 1 pressure at {rpm:g} rpm ({src})")
     n = engine.numbers(rpm)
     return f"{rpm:g} rpm: peak pressure {n['peak_pressure_bar']:.1f} bar"
