@@ -211,7 +211,9 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
     """Re-execute notebooks in place, in order (default: every notebook), for committing.
 
     Each notebook is written atomically only after it ran without error, with timing
-    metadata left out so that re-running an unchanged notebook gives a small diff.
+    metadata and the ipywidgets state left out so that re-running an unchanged notebook
+    gives a small diff (the widget state is a few hundred kB of slider models that are
+    dead without a kernel anyway; the offline report replaces them by precomputed frames).
     """
     import nbformat
 
@@ -224,6 +226,7 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
         print(f"[{i}/{len(paths)}] executing {p.name} ...", flush=True)
         t0 = time.perf_counter()
         nb = execute(p, record_timing=False)
+        nb.metadata.pop("widgets", None)
         text = nbformat.writes(nb)
         atomic_write_text(p, text if text.endswith("\n") else text + "\n")  # as nbformat.write
         print(f"      {p.name} written in {time.perf_counter() - t0:.1f} s", flush=True)
