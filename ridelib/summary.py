@@ -17,7 +17,7 @@ from ._io import atomic_write_json
 
 _SECTIONS: dict[str, Callable[[], dict]] = {}
 
-#: Modules that register sections; imported lazily so ``import ridelib`` stays light.
+#: Modules that register sections; imported on first use so ``import ridelib`` stays light.
 SECTION_MODULES = (
     "ridelib.engine",
     "ridelib.driveline",
@@ -42,12 +42,8 @@ def section(name: str):
 
 
 def _load_sections() -> None:
-    for mod in SECTION_MODULES:
-        try:
-            importlib.import_module(mod)
-        except ModuleNotFoundError as exc:
-            if exc.name != mod:  # a real missing dependency inside an existing module
-                raise
+    for mod in SECTION_MODULES:  # each registers itself on import
+        importlib.import_module(mod)
 
 
 def to_jsonable(obj):

@@ -94,12 +94,8 @@ def slider_figure(name, *, notebook, sliders, report_grid, ncols=1, figsize=(7.0
 
 
 def _load() -> None:
-    for mod in FIGURE_MODULES:
-        try:
-            importlib.import_module(mod)
-        except ModuleNotFoundError as exc:
-            if exc.name != mod:
-                raise
+    for mod in FIGURE_MODULES:  # each registers itself on import
+        importlib.import_module(mod)
 
 
 def registry() -> dict[str, SliderFigure]:
