@@ -8,7 +8,6 @@ frequency, max |G - G_ref| over all entries divided by the largest |G_ref| there
 
 from __future__ import annotations
 
-import mpmath as mp
 import numpy as np
 import pytest
 
@@ -19,31 +18,8 @@ INPUTS = list(driveline.INPUT_DOFS)
 TOL = 1e-9
 
 
-def reference(model, inputs, freq_hz, dps=32):
-    """G of every state at ``freq_hz``, (N, 2n, m), in ``dps``-digit arithmetic."""
-    n = model.n_dof
-    R = model.input_matrix(inputs)
-    out = np.empty((len(freq_hz), 2 * n, R.shape[1]), dtype=complex)
-    with mp.workdps(dps):
-        for q, f in enumerate(freq_hz):
-            w = 2 * mp.pi * mp.mpf(float(f))
-            Z = mp.matrix(n, n)
-            for i in range(n):
-                for j in range(n):
-                    Z[i, j] = mp.mpc(mp.mpf(float(model.K[i, j]))
-                                     - w * w * mp.mpf(float(model.M[i, j])),
-                                     w * mp.mpf(float(model.C[i, j])))
-            for k in range(R.shape[1]):
-                x = mp.lu_solve(Z, mp.matrix([mp.mpf(float(b)) for b in R[:, k]]))
-                out[q, :n, k] = [complex(x[i]) for i in range(n)]
-                out[q, n:, k] = [complex(mp.mpc(0, w) * x[i]) for i in range(n)]
-    return out
-
-
-def relative_error(G, ref):
-    N = ref.shape[0]
-    d = np.abs(G.reshape(N, -1) - ref.reshape(N, -1)).max(axis=1)
-    return d / np.abs(ref.reshape(N, -1)).max(axis=1)
+reference = lumped.reference_response
+relative_error = lumped.relative_error
 
 
 def test_reference_recovers_a_hand_solved_oscillator():
