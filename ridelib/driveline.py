@@ -298,6 +298,15 @@ class ForcedResponse:
     enbw_hz: float
     outputs: tuple
 
+    def peaks_hz(self, n: int = 6, output: int = 0) -> np.ndarray:
+        """The ``n`` largest peaks (Hz, ascending) of ``|Z|`` of ``output`` above 1 Hz.
+
+        6 dB prominence; each line is placed by the centroid of its flat-top top
+        (:func:`ridelib.spectra.find_peaks_hz` with ``refine="centroid"``).
+        """
+        return spectra.find_peaks_hz(self.freq_hz, np.abs(self.Z[output]), n=n,
+                                     prominence_db=6.0, refine="centroid", fmin_hz=1.0)
+
 
 def forced_response(model: LumpedModel, rpm: float, outputs, *, input_dofs=INPUT_DOFS,
                     fmin_hz: float = 0.0, fmax_hz: float = 200.0,
@@ -375,9 +384,6 @@ def _summary() -> dict:
     model = default_model()
     modes = model.modes()
     resp = forced_response(model, 3000.0, [model.n_dof + WHEEL_DOF])
-    peaks = spectra.find_peaks_hz(resp.freq_hz, np.abs(resp.Z[0]), n=6, prominence_db=6.0,
-                                  refine="centroid",
-                                  fmin_hz=1.0)
     return {
         "M": model.M, "C": model.C, "K": model.K,
         "input_dofs": list(INPUT_DOFS), "wheel_dof": WHEEL_DOF,
@@ -385,7 +391,7 @@ def _summary() -> dict:
         "damping_ratios": modes.damping_ratio,
         "frf_peaks_hz": frf_peaks_hz(model),
         "paper_frf_peaks_hz": list(PAPER_FRF_PEAKS_HZ),
-        "forced_3000rpm_wheel_speed_peaks_hz": peaks,
+        "forced_3000rpm_wheel_speed_peaks_hz": resp.peaks_hz(6),
     }
 
 

@@ -477,7 +477,7 @@ class FrequencyResponse:
             route = "modal" if dec.condition < self.MAX_CONDITION else "direct"
         self.route = route
         self.deflated = dec.T11.shape[0] if route == "modal" else 0
-        _, B = model.state_space(self.inputs)
+        A, B = model.state_space(self.inputs)
         self._lam = dec.lam
         self.shape = (len(self.outputs), len(self.inputs))
         if route == "modal":
@@ -488,7 +488,7 @@ class FrequencyResponse:
             # A state that no input reaches through the pattern of A (e.g. the vehicle's
             # vertical DOFs under engine torque: the coupling is one-way) has G exactly 0;
             # the modal sum would leave rounding noise there, so its residues are zeroed.
-            zero = ~_reachable(model.state_space(self.inputs)[0], B)[self.outputs].ravel()
+            zero = ~_reachable(A, B)[self.outputs].ravel()
             P[:, zero] = 0
             if self.deflated:
                 H1 = dec.L1[self.outputs, :]   # (p, c)

@@ -264,11 +264,6 @@ def _render(name: str, values: dict):
     return fig, status, plt
 
 
-def default_values(spec) -> dict:
-    """The start values of a slider figure's sliders (``Slider.value`` / ``Choice.value``)."""
-    return {k: s.value for k, s in spec.sliders.items()}
-
-
 def write_figure_files(names, folder) -> list[Path]:
     """``folder/<name>.png`` (200 dpi) and ``.pdf`` of each slider figure at its defaults."""
     from . import widgets
@@ -278,7 +273,7 @@ def write_figure_files(names, folder) -> list[Path]:
     written = []
     for name in names:
         spec = widgets.get(name)
-        fig, _status, plt = _render(name, default_values(spec))
+        fig, _status, plt = _render(name, spec.defaults())
         try:
             fig.savefig(folder / f"{name}.png", dpi=FIGURE_DPI, metadata={"Software": None})
             fig.savefig(folder / f"{name}.pdf", metadata={"Creator": None, "Producer": None,

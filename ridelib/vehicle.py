@@ -206,15 +206,12 @@ def longitudinal_band_rms(rpm: float) -> np.ndarray:
 def _summary() -> dict:
     model = default_model()
     r = body_response(3000.0, model)
-    peaks = spectra.find_peaks_hz(r.freq_hz, np.abs(r.Z[0]), n=6, prominence_db=6.0,
-                                  refine="centroid",
-                                  fmin_hz=1.0)
     return {
         "M": model.M, "C": model.C, "K": model.K,
         "input_dofs": list(INPUT_DOFS), "body_dof": BODY_DOF,
         "damped_natural_frequencies_hz": model.modes().freq_hz,
         "body_velocity_frf_peaks_hz": body_velocity_peaks_hz(model),
-        "body_velocity_peaks_3000rpm_hz": peaks,
+        "body_velocity_peaks_3000rpm_hz": r.peaks_hz(6),
         "paper_modes_hz": list(PAPER_MODES_HZ),
         "band_centres_hz": spectra.NOMINAL_CENTRES_HZ,
         "longitudinal_rms_m_s2": {str(rpm): longitudinal_band_rms(rpm)

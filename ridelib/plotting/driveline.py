@@ -421,13 +421,6 @@ def _resonance_hz() -> float:
     return float(peaks[np.argmin(np.abs(peaks - 50.76))])
 
 
-def wheel_peaks(resp: driveline.ForcedResponse, n: int = 6) -> np.ndarray:
-    """The ``n`` largest peaks (Hz) of the wheel-speed spectrum above 1 Hz (6 dB prominence)."""
-    return spectra.find_peaks_hz(resp.freq_hz, np.abs(resp.Z[0]), n=n, prominence_db=6.0,
-                                 refine="centroid",
-                                 fmin_hz=1.0)
-
-
 @widgets.slider_figure(
     "fig4b", notebook="04_driveline_forced",
     sliders={"rpm": widgets.Slider(engine.RPM_RANGE[0], engine.RPM_RANGE[1], 50, 3000,
@@ -439,7 +432,7 @@ def draw_fig4b(axes, rpm=3000):
     model = driveline.default_model()
     resp = driveline.forced_response(model, rpm, [model.n_dof + driveline.WHEEL_DOF])
     lines = driveline.excitation_lines_hz(rpm)
-    plot_wheel_spectrum(axes[0], resp, lines, _resonance_hz(), wheel_peaks(resp))
+    plot_wheel_spectrum(axes[0], resp, lines, _resonance_hz(), resp.peaks_hz())
     bins = driveline.line_bins(resp.freq_hz, lines)
     k = int(np.argmax(np.abs(resp.Z[0, bins])))
     return (f"largest engine line: {lines[k]:.4g} Hz (k = {k + 1}), "
