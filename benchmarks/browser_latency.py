@@ -13,7 +13,7 @@ notebooks in a temporary folder, its own settings folders); Debian's Chromium
    right, right, right, left, left, left; the other way round at the right end): the time
    from the key event (its ``timeStamp``) to the first animation frame after the changed
    figure was drawn into the page (the canvas' ``drawImage`` of ipympl, or an ``img``
-   whose ``src`` changed); the next key waits until the figure is quiet;
+   whose new ``src`` is decoded); the next key waits until the figure is quiet;
 4. every slider is dragged with the mouse back and forth over its track for
    ``--drag-seconds`` (a move every 25 ms): figure updates per second during the drag,
    and how long the last update trails the mouse release.
@@ -70,7 +70,10 @@ INIT_JS = r"""
   };
   new MutationObserver(ms => { for (const m of ms) {
       const el = m.target;
-      if (m.attributeName === 'src' && el.tagName === 'IMG' && el.closest('.jp-OutputArea')) record(el);
+      // an img counts once its new picture is decoded (ready to paint), as a canvas'
+      // drawImage decodes before it returns
+      if (m.attributeName === 'src' && el.tagName === 'IMG' && el.closest('.jp-OutputArea'))
+        el.decode().then(() => record(el), () => record(el));
       if (m.attributeName === 'aria-valuenow') rl.values.push({cell: cellOf(el), t: performance.now()});
     } }).observe(document, {subtree: true, attributes: true, attributeFilter: ['src', 'aria-valuenow']});
   for (const ev of ['keydown', 'pointerdown', 'pointerup'])
@@ -423,7 +426,8 @@ def report(results, stamp, args, seconds, blocked) -> str:
             misses.append(f"{r['notebook']}: {r['error']}")
         for s in r["sliders"]:
             rows.append([s["figure"], r["notebook"], s["slider"], f"{s['median_ms']:.0f}",
-                         f"{s['max_ms']:.0f}", " ".join(f"{v:.0f}" for v in s["keys_ms"]),
+                         f"{s['max_ms']:.0f}",
+                         " ".join(f"{v:.0f} ({k:.0f})" for v, k in zip(s["keys_ms"], s["kernel_ms"], strict=True)),
                          f"{statistics.median(s['kernel_ms']):.0f}",
                          f"{s['updates_per_s']:.1f}", f"{s.get('values_per_s', 0):.1f}",
                          f"{s['trail_ms']:.0f}",
@@ -452,7 +456,7 @@ def report(results, stamp, args, seconds, blocked) -> str:
         f"notebook. Targets: median <= {KEY_MEDIAN_MS:g} ms, max <= {KEY_MAX_MS:g} ms, "
         f">= {DRAG_MIN_UPS:g} updates/s. Whole run: {seconds:.0f} s.", "",
         c.md_table(["figure", "notebook", "slider", "keys median ms", "keys max ms",
-                    "each key (ms)", "of which in the kernel (median ms)", "drag updates/s", "drag value changes/s", "drag trails (ms)", "targets met",
+                    "each key (ms), in the kernel (ms)", "of which in the kernel (median ms)", "drag updates/s", "drag value changes/s", "drag trails (ms)", "targets met",
                     "load before / after"], rows), "",
         "**Missed targets:** " + ("; ".join(misses) if misses else "none") + ".",
     ]
