@@ -21,6 +21,8 @@ so a notebook viewed without a kernel (or the widget state) shows the figure, no
 from __future__ import annotations
 
 import base64
+import copy
+import functools
 import io
 import time
 
@@ -42,9 +44,13 @@ _CSS = (f"<style>.rl-sliders .widget-readout {{min-width: {READOUT_WIDTH}; max-w
 LINK_DELAY_S = 0.4
 
 #: After a move (and when the box is shown), once the sliders have rested this long (s), the
-#: physics of the positions around the current one is computed ahead, nearest first (figures
-#: whose compute is cached), one position per turn of the kernel's event loop so that a key
-#: press or a drag is served between two of them: the next key press finds it ready.
+#: positions around the current one are prepared, nearest first: one step either side of
+#: the slider moved last computed and drawn into kept frames
+#: (:meth:`ridelib.figures.LiveFigure.prerender`), two steps of it computed (figures whose
+#: compute is cached), then one step of every other slider drawn. One compute or one
+#: drawing per turn of the kernel's event loop, so a key press or a drag is served between
+#: two of them: the next key press finds its picture ready and costs only the diff sent to
+#: the page.
 FILL_IDLE_S = 0.08
 #: Positions computed ahead per rest: up to this many steps either side of each slider. A
 #: key press moves one step (and going back shows a kept frame, see LiveFigure); a further
@@ -64,17 +70,31 @@ def _group_key(key, s):
     return key, repr(s)
 
 
+@functools.cache
+def _without_echo(cls, name: str):
+    """``cls`` whose synced trait ``name`` the kernel does not echo back to the page.
+
+    ipywidgets 8 answers every value the page sends with an ``echo_update`` message (for a
+    second page on the same kernel): one more message per move through the server and the
+    page's message handling, on the 2 cores the kernel and the browser share. The page
+    applies the kernel's own ``update`` messages either way (only ``echo_update`` messages
+    are matched against what it sent), so a value the kernel sets still reaches it."""
+    trait = copy.copy(cls.class_traits()[name])
+    trait.metadata = {**trait.metadata, "echo_update": False}
+    return type(cls.__name__, (cls,), {name: trait, "__module__": __name__})
+
+
 def _make_widget(s):
     import ipywidgets as W
 
     style = {"description_width": DESCRIPTION_WIDTH}
     layout = W.Layout(width=SLIDER_WIDTH)
     if isinstance(s, figures.Choice):
-        return W.SelectionSlider(options=[(s.readout(o), o) for o in s.options], value=s.value,
-                                 description=s.label, continuous_update=True, style=style,
-                                 layout=layout)
+        cls = _without_echo(W.SelectionSlider, "index")  # a selection syncs its index
+        return cls(options=[(s.readout(o), o) for o in s.options], value=s.value,
+                   description=s.label, continuous_update=True, style=style, layout=layout)
     is_int = all(float(v).is_integer() for v in (s.min, s.max, s.step, s.value))
-    cls = W.IntSlider if is_int else W.FloatSlider
+    cls = _without_echo(W.IntSlider if is_int else W.FloatSlider, "value")
     conv = int if is_int else float
     return cls(min=conv(s.min), max=conv(s.max), step=conv(s.step), value=conv(s.value),
                description=s.label, continuous_update=True, style=style, layout=layout)
@@ -130,9 +150,24 @@ def _import_ipympl():
     return Canvas, FigureManager
 
 
+def _changed_corner(diff):
+    """The part of a diff image (``uint32`` pixels, 0 where unchanged) that the page needs:
+    from the top left corner to the last changed row and column. ipympl's page draws a diff
+    image at the canvas' top left corner at its own size (``drawImage(image, 0, 0)``) over
+    what it shows, so the rows below and the columns right of every change can be left out:
+    less to compress here (6-10 ms for a whole 1000 x 440 diff) and to decode in the page.
+    Nothing changed: one transparent pixel."""
+    rows = np.flatnonzero(diff.any(axis=1))
+    if rows.size == 0:
+        return diff[:1, :1]
+    cols = np.flatnonzero(diff[: rows[-1] + 1].any(axis=0))
+    return diff[: rows[-1] + 1, : cols[-1] + 1]
+
+
 def _ipympl_canvas(fig):
     """An ipympl widget canvas for ``fig`` (header, footer, toolbar and resizing off), whose
-    PNG diffs are encoded at zlib level 1 (about twice as fast; the PNGs stay small)."""
+    PNG diffs are cut to the changed corner (:func:`_changed_corner`) and encoded at zlib
+    level 1 (about twice as fast; the PNGs stay small)."""
     import numpy as np
 
     Canvas, FigureManager = _import_ipympl()
@@ -149,7 +184,7 @@ def _ipympl_canvas(fig):
                 output = buff
             else:
                 self.set_image_mode("diff")
-                output = np.where(buff != self._last_buff, buff, 0)
+                output = _changed_corner(np.where(buff != self._last_buff, buff, 0))
             self._last_buff = buff.copy()
             self._force_full = False
             self._png_is_old = False
@@ -212,12 +247,15 @@ def _box_class():
     return SliderBox
 
 
-def fill_order(spec, values: dict, steps: int = FILL_STEPS) -> list[dict]:
-    """The slider positions to compute ahead of ``values``: every slider moved alone by up
-    to ``steps`` steps, the nearest positions first (one step down and up of each slider,
-    then two, ...). A key press moves one slider one step."""
+def fill_order(spec, values: dict, steps: int = FILL_STEPS, first: str | None = None,
+               only: str | None = None) -> list[dict]:
+    """The slider positions to compute ahead of ``values``: every slider (or the slider
+    ``only``) moved alone by up to ``steps`` steps, the nearest positions first (one step
+    down and up of each slider, then two, ...; at each distance the slider ``first`` -- the
+    one moved last -- first). A key press moves one slider one step."""
     rows = []
-    for j, (key, s) in enumerate(spec.sliders.items()):
+    names = [k for k in sorted(spec.sliders, key=lambda k: k != first) if only in (None, k)]
+    for j, (key, s) in enumerate((k, spec.sliders[k]) for k in names):
         v, grid = values[key], s.positions()
         if isinstance(s, figures.Choice):
             here = grid.index(v) if v in grid else 0
@@ -322,22 +360,44 @@ def show(name: str, *, route: str | None = None, **initial):
             start_fill()
 
     def start_fill():
-        """Compute the positions around the current one once the sliders rest."""
+        """Once the sliders rest: draw ahead the positions one step either side of the
+        slider moved last and compute those up to FILL_STEPS steps away, then draw one step
+        of every other slider (just shown: one step of every slider, then two computed)."""
         loop = _loop()
-        if loop is not None and hasattr(spec.compute, "cache_info"):
-            box._fill = iter(fill_order(spec, live.values))
-            box._fill_run += 1
-            loop.call_later(FILL_IDLE_S, fill, box._fill_run)
+        if loop is None:
+            return
+        cached = hasattr(spec.compute, "cache_info")
+        here, moved = live.values, box._moved
+        near = fill_order(spec, here, steps=1, first=moved)
+        draw = near
+        if moved is not None:
+            # the slider being moved first (one step drawn, two computed), then one step of
+            # each other slider drawn: the first move of another slider would otherwise be
+            # a compute and often a full render (what it changes was background so far)
+            mine = fill_order(spec, here, only=moved)
+            order = [*mine, *(v for v in near if v not in mine)]
+        else:  # just shown: any slider may be the first to move
+            order = fill_order(spec, here)
+        tasks = []
+        for values in order:
+            if cached:
+                tasks.append((spec.compute, values))
+            if values in draw:
+                tasks.append((live.prerender, values))
+        box._fill = iter(tasks)
+        box._fill_run += 1
+        loop.call_later(FILL_IDLE_S, fill, box._fill_run)
 
     def fill(run):
         if run != box._fill_run or box._pending:
             return  # moved again meanwhile: that move started a new fill
-        values = next(box._fill, None)
-        if values is None:
+        task = next(box._fill, None)
+        if task is None:
             return
-        spec.compute(**values)
-        # one position per turn of the event loop: a message that came meanwhile is served
-        # before the next one (a turn is one compute, 5-40 ms)
+        do, values = task
+        do(**values)
+        # one compute or one drawing per turn of the event loop: a message that came
+        # meanwhile is served before the next one (a turn is 5-60 ms)
         _loop().call_later(0.002, fill, run)
 
     def later():
@@ -382,7 +442,7 @@ def show(name: str, *, route: str | None = None, **initial):
 
     box._pending = box._queued = box._status_due = False
     box._last = time.perf_counter()
-    box._fill, box._fill_run = iter(()), 0
+    box._fill, box._fill_run, box._moved = iter(()), 0, None
     report(live.status, time.perf_counter() - t0)
     for key, w in sliders.items():
         group = _GROUPS.setdefault(_group_key(key, spec.sliders[key]), {})
@@ -398,6 +458,7 @@ def show(name: str, *, route: str | None = None, **initial):
             if _linking["on"]:
                 later()
                 return
+            box._moved = key
             soon()
             _linking["on"] = True
             try:

@@ -210,6 +210,8 @@ def test_live_figure_updates_in_place_and_matches_a_fresh_render(name, moves):
         same_as_fresh(live.update(**values), values)
     assert live.frames_reused >= 1
     assert live.full_draws <= 1 + len(moves)
+    if name == "tradeoff":  # the road's first move changed the background: made again from
+        assert live.composed >= 1 and live.full_draws == 1  # the frame's picture, no render
     # a full render by the backend (a resize, the page's refresh) while a kept frame shows
     back = next(v for v in moves[:-1] if live.spec.values(**{**live.values, **v}) != live.values)
     reused = live.frames_reused
@@ -218,6 +220,49 @@ def test_live_figure_updates_in_place_and_matches_a_fresh_render(name, moves):
     fig.canvas.draw()
     same_as_fresh(live.status, back)
 
+
+
+@pytest.mark.parametrize("name, ahead, then", [
+    ("fig7b", [{"speed_kmh": 90}, {"road": "poor"}, {"exposure": "8 h"}],
+     [{"road": "poor"}, {"speed_kmh": 100}, {"exposure": "8 h"}]),
+    ("fig4a_gear", [{"gear": "2nd"}, {"gear": "4th"}], [{"gear": "4th"}, {"gear": "5th"}]),
+])
+def test_prerendered_frames_show_what_a_direct_move_shows(name, ahead, then):
+    """Positions drawn ahead (LiveFigure.prerender) leave the picture on the canvas as it
+    was, and a move to one shows exactly the picture a move straight there draws; moves on
+    from there (drawn against the artists of the last position drawn ahead) match a fresh
+    render."""
+    from ridelib import plotting
+
+    plotting.use_style()  # as widgets.show does: both figures made under the same style
+    spec = figures.get(name)
+    fig_a, fig_b = _agg_figure(spec), _agg_figure(spec)
+    a, b = figures.LiveFigure(name, fig_a), figures.LiveFigure(name, fig_b)
+    a.render()
+    b.render()
+
+    def picture(fig):
+        return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+    before = picture(fig_a)
+    for values in ahead:
+        assert a.prerender(**values)
+        assert np.array_equal(picture(fig_a), before)  # still the picture shown
+    assert not a.prerender(**ahead[0])  # kept already: nothing drawn
+    assert a.frames_ahead == len(ahead)
+    fig_a.canvas.draw()  # a backend's full render now keeps the picture shown too
+    assert np.array_equal(picture(fig_a), before)
+    first = then[0]
+    status = a.update(**first)
+    assert a.frames_reused == 1 and status == b.update(**first)
+    assert np.array_equal(picture(fig_a), picture(fig_b))
+    for values in then[1:]:
+        a.update(**values)
+        ref, _ = figures.render(name, **a.values)
+        ref.canvas.draw()
+        x, y = picture(fig_a).astype(int), np.asarray(ref.canvas.buffer_rgba()).astype(int)
+        assert (np.abs(x - y).max(axis=-1) > 60).mean() < 0.01, (name, values)
+        plt.close(ref)
 
 def test_live_update_redraws_only_the_changed_artists():
     fig = _agg_figure(figures.get("fig3b"))

@@ -203,3 +203,116 @@ def test_the_status_line_follows_once_the_slider_rests():
     assert during == [] and len(seen) == 1
     assert box.live.values["speed_kmh"] == 100
     assert seen[0].split(" <small")[0] == box.live.status != first.split(" <small")[0]
+
+
+def test_the_pictures_sent_to_the_page_add_up_to_the_figure():
+    """What ipympl's page shows, rebuilt from the images the kernel sent as the page draws
+    them (a full image replaces the picture; a diff image, cut to the changed corner, is
+    drawn at the top left corner over it where it is not transparent), equals the figure on
+    the kernel's canvas after every move, kept frames, frames drawn ahead and a move with
+    no change included."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    _need_ipympl()
+    box = widgets.show("fig7b", route="ipympl")
+    canvas = box.figure.canvas
+    canvas.syncing_data_url = False  # as once the page has said "initialized"
+    sent = []
+    canvas.send = lambda content, buffers=None: sent.extend(
+        (canvas._image_mode, b) for b in (buffers or []))
+    canvas._force_full = True
+    canvas.draw()  # the first picture the page gets is a full one
+    shown = None
+    cut = False
+    moves = [("speed_kmh", 70), ("speed_kmh", 80), ("road", "poor"), ("speed_kmh", 70),
+             ("speed_kmh", 70), ("exposure", box.sliders["exposure"].options[0][1]),
+             ("speed_kmh", 90), ("road", "good")]
+    for key, value in [(None, None), *moves]:
+        if key is not None:
+            box.sliders[key].value = value
+        for mode, png in sent:
+            img = np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+            if mode == "full":
+                shown = img.copy()
+                continue
+            h, w, _ = img.shape
+            cut |= (h, w) != shown.shape[:2]
+            region = shown[:h, :w]
+            region[...] = np.where(img[..., 3:] > 0, img, region)
+        sent.clear()
+        np.testing.assert_array_equal(shown, np.asarray(canvas.get_renderer().buffer_rgba()))
+        if key == "exposure":  # drawn ahead: the next two moves show kept frames
+            assert box.live.prerender(speed_kmh=90) and box.live.prerender(road="good")
+            assert not sent  # drawing ahead sends nothing
+    assert cut  # some diff was smaller than the canvas
+    assert box.live.frames_reused >= 2  # the two positions drawn ahead
+
+
+def test_changed_corner_keeps_every_change():
+    import numpy as np
+
+    diff = np.zeros((40, 60), np.uint32)
+    assert widgets._changed_corner(diff).shape == (1, 1)
+    diff[5, 50] = diff[30, 7] = 0xFF0000FF
+    assert widgets._changed_corner(diff).shape == (31, 51)
+
+
+def test_slider_values_from_the_page_are_not_echoed_but_kernel_values_are_sent():
+    import ipywidgets as W
+
+    box = widgets.show("fig7b")
+    for key, w in box.sliders.items():
+        sent = []
+        w._send = lambda msg, buffers=None, sent=sent: sent.append(msg)
+        name = "index" if isinstance(w, W.SelectionSlider) else "value"
+        state = {name: 1 if name == "index" else w.max - w.step}
+        w.set_state(state)  # as the page sends a move
+        assert not [m for m in sent if m.get("method") == "echo_update"], key
+        assert box.live.values[key] == w.value
+        sent.clear()
+        if name == "index":
+            w.index = 0
+        else:
+            w.value = w.min  # the kernel's own change (a linked slider) goes to the page
+        assert [m["method"] for m in sent] == ["update"] and name in sent[0]["state"], key
+    assert W.IntSlider().trait_metadata("value", "echo_update") is None  # others untouched
+
+
+def test_a_resting_slider_has_its_next_positions_drawn_ahead():
+    """In a kernel (a running event loop): once shown, one step of every slider is drawn
+    ahead; after a move, one step either side of the moved slider and of every other slider
+    (the next key press then shows a kept frame, no compute or draw)."""
+    import asyncio
+
+    from ridelib import figures
+
+    spec = figures.get("fig7b")
+
+    async def scenario():
+        box = widgets.show("fig7b", route="image")
+        await asyncio.sleep(widgets.FILL_IDLE_S + 3.0)
+        shown_ahead = box.live.frames_ahead
+        assert shown_ahead >= 4  # speed down/up, road down/up, exposure down/up (at an end: 1)
+        box.sliders["speed_kmh"].value += spec.sliders["speed_kmh"].step   # drawn ahead
+        await asyncio.sleep(0)
+        await asyncio.sleep(widgets.FILL_IDLE_S + 3.0)
+        reused = box.live.frames_reused
+        assert reused == 1
+        ahead = box.live.frames_ahead - shown_ahead
+        # one step further up (one step down is the start, kept), road and exposure either side
+        assert ahead == 5
+        box.sliders["speed_kmh"].value += spec.sliders["speed_kmh"].step
+        await asyncio.sleep(0)
+        assert box.live.frames_reused == reused + 1
+        await asyncio.sleep(widgets.FILL_IDLE_S + 3.0)
+        box.sliders["road"].value = "poor"  # one step of another slider: drawn ahead too
+        await asyncio.sleep(0)
+        assert box.live.frames_reused == reused + 2
+        box.sliders["road"].value = "very poor"  # two steps: neither computed nor drawn
+        await asyncio.sleep(0)
+        assert box.live.frames_reused == reused + 2
+
+    asyncio.run(scenario())

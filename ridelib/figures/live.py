@@ -13,15 +13,19 @@ the report), then compares every new artist with the ones it replaces:
   background and is not drawn again;
 * the others are *animated*: drawn on a copy of the background (matplotlib's blitting),
   which costs a few ms for lines and markers;
-* when something in the background changed (a legend gained an entry, a boundary moved, the
-  axes' frame changed) the figure is rendered once in full and the background re-taken.
+* when something in the background changed (a legend gained an entry, a boundary moved)
+  the background is made again: the static artists drawn on a picture of the frame alone
+  (axes, ticks, labels, grid), which is rendered once -- again only when the axes' frame
+  changed -- and is most of a full render's cost.
 
 Any full render (the first, a resize, a backend's refresh) re-takes the background and draws
 the animated artists on it (``draw_event``), so the figure on screen is always complete.
 
 The picture of each of the last :data:`FRAMES_KEPT` positions drawn is kept: going back to
 one (key presses go back and forth; a choice of five gears is soon all drawn) shows its
-frame again without compute and draw, in a few ms.
+frame again without compute and draw, in a few ms. :meth:`LiveFigure.prerender` draws a
+position into such a frame before it is asked for (the widgets do it for the positions one
+step from the current one while the slider rests), so the next key press finds its picture.
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ def _digest(*arrays) -> str:
     for a in arrays:
         a = np.ascontiguousarray(np.asarray(a, dtype=float))
         h.update(str(a.shape).encode())
-        h.update(a.tobytes())
+        h.update(a)  # the buffer itself: tobytes() copied each array first (fig2: 0.5 ms a line)
     return h.hexdigest()
 
 
@@ -184,7 +188,9 @@ class LiveFigure:
     """Figure ``name`` drawn on ``fig`` (any matplotlib figure with an Agg canvas: ipympl's
     widget canvas in a notebook, plain Agg in tests) and updated in place by
     :meth:`update`. ``status`` is the draw function's status line; ``full_draws`` counts
-    the full renders (the first, and whenever the background changed)."""
+    the full renders (the first, a resize), ``composed`` the new backgrounds made from the
+    frame's picture (whenever the background changed), ``frames_reused`` the moves shown
+    from a kept frame, ``frames_ahead`` the positions drawn ahead."""
 
     def __init__(self, name: str, fig, values: dict | None = None):
         from .rendering import axes_for
@@ -194,7 +200,11 @@ class LiveFigure:
         self.fig = fig
         self.axes = axes_for(self.spec, fig)
         self.full_draws = 0
+        self.composed = 0
         self.frames_reused = 0
+        self.frames_ahead = 0
+        self._frame_bg = None     # (size and frame, the frame's picture): _frame_picture
+        self._composing = False
         self._steady: dict = {}
         self._background = None
         self._animated: list = []
@@ -255,6 +265,8 @@ class LiveFigure:
         return status
 
     def _on_draw(self, _event) -> None:
+        if self._composing:
+            return  # the frame alone being rendered (_frame_picture): not a background
         canvas = self.fig.canvas
         self._background = canvas.copy_from_bbox(self.fig.bbox)
         for a in self._animated:
@@ -295,23 +307,100 @@ class LiveFigure:
         self.frames_reused += 1
         return True
 
-    def render(self) -> None:
-        """Render the whole figure (background and animated artists)."""
+    def render(self, *, show: bool = True) -> None:
+        """Render the whole figure (background and animated artists); ``show=False``
+        renders into the canvas' buffer only (Agg's draw: a widget canvas sends nothing)."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
         self.full_draws += 1
         self._behind = None
-        self.fig.canvas.draw()
+        if show:
+            self.fig.canvas.draw()
+        else:
+            FigureCanvasAgg.draw(self.fig.canvas)
+        self._keep_frame()
+
+    def _frame_picture(self):
+        """The frame alone (axes, ticks, tick and axis labels, grid, colour bars: what every
+        position shares, see :func:`_frame`), rendered once per size and frame with the
+        drawn artists hidden. It is most of a full render's cost (the seat figure: 230 of
+        256 ms; log-axis tick labels are mathtext)."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        key = (tuple(self.fig.bbox.bounds), self._frame)
+        if self._frame_bg is not None and self._frame_bg[0] == key:
+            return self._frame_bg[1]
+        hidden = [a for a in drawn_artists(self._tracked()) if a.get_visible()]
+        self._composing = True
+        try:
+            for a in hidden:
+                a.set_visible(False)
+            FigureCanvasAgg.draw(self.fig.canvas)
+        finally:
+            for a in hidden:
+                a.set_visible(True)
+            self._composing = False
+        self._frame_bg = (key, self.fig.canvas.copy_from_bbox(self.fig.bbox))
+        return self._frame_bg[1]
+
+    def _compose(self, *, show: bool) -> None:
+        """A new background without a full render: the frame's picture with the static
+        artists drawn on it (then the animated ones, as on every move). Drawn over the
+        frame, an artist covers grid lines that a full render draws over it (the grid's
+        zorder is between patches and lines), as animated artists always did; a full render
+        (the page's refresh) re-takes the background from the real thing."""
+        canvas = self.fig.canvas
+        canvas.restore_region(self._frame_picture())
+        animated = set(self._animated)
+        for a in drawn_artists(self._tracked()):
+            if a not in animated:
+                self.fig.draw_artist(a)
+        self._background = canvas.copy_from_bbox(self.fig.bbox)
+        for a in self._animated:
+            self.fig.draw_artist(a)
+        if show:
+            canvas.blit(self.fig.bbox)
+        self.composed += 1
         self._keep_frame()
 
     def update(self, **values):
         """Redraw at slider ``values`` (the others keep theirs); return the status line.
 
-        A position drawn before (one of the last :data:`FRAMES_KEPT`) is shown from its
-        kept frame: the same pixels, without compute and draw (key presses go back and forth
-        over a few positions). The artists stay those of the last drawn position, which the
-        next draw compares against, so that draw is right whichever frame was shown."""
+        A position drawn before (one of the last :data:`FRAMES_KEPT`, or drawn ahead by
+        :meth:`prerender`) is shown from its kept frame: the same pixels, without compute
+        and draw (key presses go back and forth over a few positions). The artists stay
+        those of the last drawn position, which the next draw compares against, so that
+        draw is right whichever frame was shown."""
         values = self.spec.values(**{**self.values, **values})
         if self._show_kept(values):
             return self.status
+        self._redraw(values, show=True)
+        return self.status
+
+    def prerender(self, **values) -> bool:
+        """Draw the position ``values`` into a kept frame without showing it: the next
+        :meth:`update` to it only shows the frame (a key press then costs the frame's
+        diff, not a compute and draw). The canvas is left with the picture it shows (the
+        page's; a widget canvas sends nothing). False, and nothing drawn, if ``values``
+        is kept already or the picture shown is not (then it could not be put back)."""
+        values = self.spec.values(**{**self.values, **values})
+        size = tuple(self.fig.bbox.bounds)
+        shown = self._frames.get(self._key(self.values))
+        if self._key(values) in self._frames or shown is None or shown[1] != size:
+            return False
+        shown_values, shown_status = self.values, self.status
+        self._redraw(values, show=False)
+        region = shown[0]
+        self.fig.canvas.restore_region(region)
+        self._frames.move_to_end(self._key(shown_values))
+        self.values, self.status, self._behind = shown_values, shown_status, (region, size)
+        self.frames_ahead += 1
+        return True
+
+    def _redraw(self, values, *, show: bool) -> None:
+        """Compute and draw ``values``; only the changed artists are drawn again (a full
+        render when the background changed); the picture is kept as the frame of
+        ``values`` and, with ``show``, sent (the canvas' blit or draw)."""
         self._behind = None
         old_animated = {}
         for a in self._animated:
@@ -341,9 +430,11 @@ class LiveFigure:
             if sig is not None and old_animated.get(sig):
                 # drawn again although unchanged: the slider now moved does not change it
                 old_animated[sig] -= 1
-                runs = self._steady.get(sig, 0) + 1
+                runs = self._steady.get(sig, 0) + show  # a position drawn ahead is no move
                 steady[sig] = runs
-                if runs >= DEMOTE_AFTER and _costly(a) and _outside(a, self.spec):
+                # not while drawing ahead: a demotion is a full render (100-300 ms) in one
+                # turn of the event loop, which a key press arriving then would wait for
+                if show and runs >= DEMOTE_AFTER and _costly(a) and _outside(a, self.spec):
                     a.set_animated(False)  # back into the background (one full render)
                     static.setdefault(sig, []).append(a)
                     demoted = True
@@ -374,16 +465,20 @@ class LiveFigure:
         stale = (promoted or demoted or any(available.values())
                  or _frame(self.spec, self.fig) != self._frame)
         self._static, self._animated = static, animated
-        if stale or self._background is None:
-            # The background shows something that is gone: render once in full. What was
-            # static and still is stays static; what changed is animated from now on.
+        if self._background is None:
             self._frame = _frame(self.spec, self.fig)
-            self.render()
+            self.render(show=show)
+        elif stale:
+            # The background shows something that is gone: make it again, from the frame's
+            # picture (a full render only when the frame itself changed). What was static
+            # and still is stays static; what changed is animated from now on.
+            self._frame = _frame(self.spec, self.fig)
+            self._compose(show=show)
         else:
             canvas = self.fig.canvas
             canvas.restore_region(self._background)
             for a in animated:
                 self.fig.draw_artist(a)
-            canvas.blit(self.fig.bbox)
+            if show:
+                canvas.blit(self.fig.bbox)
             self._keep_frame()
-        return self.status
