@@ -46,16 +46,17 @@ LINK_DELAY_S = 0.4
 #: After a move (and when the box is shown), once the sliders have rested this long (s), the
 #: positions around the current one are prepared, nearest first: one step either side of
 #: the slider moved last computed and drawn into kept frames
-#: (:meth:`ridelib.figures.LiveFigure.prerender`), two steps of it computed (figures whose
-#: compute is cached), then one step of every other slider drawn. One compute or one
-#: drawing per turn of the kernel's event loop, so a key press or a drag is served between
-#: two of them: the next key press finds its picture ready and costs only the diff sent to
-#: the page.
+#: (:meth:`ridelib.figures.LiveFigure.prerender`), up to FILL_STEPS steps onwards (the way it
+#: moved) computed (figures whose compute is cached), then one step of every other slider
+#: drawn. One compute or one drawing per turn of the kernel's event loop, so a key press or
+#: a drag is served between two of them: the next key press finds its picture ready and
+#: costs only the diff sent to the page.
 FILL_IDLE_S = 0.08
-#: Positions computed ahead per rest: up to this many steps either side of each slider. A
-#: key press moves one step (and going back shows a kept frame, see LiveFigure); a further
-#: reach keeps a core busy after every move (the whole range: seconds, 104 engine speeds x
-#: 50 ms), which the browser and the server on a 2-core machine feel.
+#: Positions computed ahead per rest: up to this many steps onwards of the slider moved last
+#: (either side when the box is shown). A key press moves one step (and going back shows a
+#: kept frame, see LiveFigure); a further reach keeps a core busy after every move (the
+#: whole range: seconds, 104 engine speeds x 50 ms), which the browser and the server on a
+#: 2-core machine feel.
 FILL_STEPS = 2
 
 #: The status line under a figure is updated once its slider has rested this long (s).
@@ -256,15 +257,19 @@ def fill_order(spec, values: dict, steps: int = FILL_STEPS, first: str | None = 
     rows = []
     names = [k for k in sorted(spec.sliders, key=lambda k: k != first) if only in (None, k)]
     for j, (key, s) in enumerate((k, spec.sliders[k]) for k in names):
-        v, grid = values[key], s.positions()
-        if isinstance(s, figures.Choice):
-            here = grid.index(v) if v in grid else 0
-        else:
-            here = int(np.argmin(np.abs(np.asarray(grid, dtype=float) - float(v))))
+        grid, here = s.positions(), _index(s, values[key])
         rows += [(abs(i - here), j, i, {**values, key: g}) for i, g in enumerate(grid)
                  if 0 < abs(i - here) <= steps]
     rows.sort(key=lambda r: r[:3])
     return [r[3] for r in rows]
+
+
+def _index(s, value) -> int:
+    """The position of ``value`` on slider ``s`` (``s.positions()``, as the page gives them)."""
+    grid = s.positions()
+    if isinstance(s, figures.Choice):
+        return grid.index(value) if value in grid else 0
+    return int(np.argmin(np.abs(np.asarray(grid, dtype=float) - float(value))))
 
 
 def _loop():
@@ -361,8 +366,9 @@ def show(name: str, *, route: str | None = None, **initial):
 
     def start_fill():
         """Once the sliders rest: draw ahead the positions one step either side of the
-        slider moved last and compute those up to FILL_STEPS steps away, then draw one step
-        of every other slider (just shown: one step of every slider, then two computed)."""
+        slider moved last and compute those up to FILL_STEPS steps onwards, then draw one
+        step of every other slider (just shown: one step of every slider, then two
+        computed)."""
         loop = _loop()
         if loop is None:
             return
@@ -374,7 +380,12 @@ def show(name: str, *, route: str | None = None, **initial):
             # the slider being moved first (one step drawn, two computed), then one step of
             # each other slider drawn: the first move of another slider would otherwise be
             # a compute and often a full render (what it changes was background so far)
-            mine = fill_order(spec, here, only=moved)
+            s, at = spec.sliders[moved], _index(spec.sliders[moved], here[moved])
+            # beyond one step only onwards (the way it moved): a compute behind it (up to
+            # 100 ms for an engine speed) was what the next key press waited for
+            mine = [v for v in fill_order(spec, here, only=moved)
+                    if abs(_index(s, v[moved]) - at) <= 1
+                    or (_index(s, v[moved]) - at) * box._step > 0]
             order = [*mine, *(v for v in near if v not in mine)]
         else:  # just shown: any slider may be the first to move
             order = fill_order(spec, here)
@@ -442,7 +453,7 @@ def show(name: str, *, route: str | None = None, **initial):
 
     box._pending = box._queued = box._status_due = False
     box._last = time.perf_counter()
-    box._fill, box._fill_run, box._moved = iter(()), 0, None
+    box._fill, box._fill_run, box._moved, box._step = iter(()), 0, None, 0
     report(live.status, time.perf_counter() - t0)
     for key, w in sliders.items():
         group = _GROUPS.setdefault(_group_key(key, spec.sliders[key]), {})
@@ -458,7 +469,9 @@ def show(name: str, *, route: str | None = None, **initial):
             if _linking["on"]:
                 later()
                 return
+            s = spec.sliders[key]
             box._moved = key
+            box._step = np.sign(_index(s, change["new"]) - _index(s, change["old"]))
             soon()
             _linking["on"] = True
             try:

@@ -143,7 +143,8 @@ def test_fill_order_visits_the_single_slider_moves_nearest_first():
 
 def test_a_resting_slider_computes_the_positions_around_it_ahead():
     """In the kernel's event loop, after a move the figure's compute is filled in ahead of
-    the next key press; a new move stops the old fill."""
+    the next key press: the moved slider one step back and FILL_STEPS steps onwards, the
+    others one step either side."""
     import asyncio
 
     from ridelib import figures
@@ -160,9 +161,16 @@ def test_a_resting_slider_computes_the_positions_around_it_ahead():
 
     before, filled = asyncio.run(scenario())
     assert filled.currsize > before                  # computed while the slider rested
-    for values in widgets.fill_order(spec, spec.values(speed_kmh=90)):
+    here = spec.values(speed_kmh=90)
+    step = spec.sliders["speed_kmh"].step
+    # the moved slider (it moved up) one step down and FILL_STEPS up, the others one step
+    onwards = [spec.values(speed_kmh=90 + k * step) for k in range(1, widgets.FILL_STEPS + 1)]
+    ahead = [*onwards, *widgets.fill_order(spec, here, steps=1)]
+    for values in ahead:
         spec.compute(**values)
     assert spec.compute.cache_info().misses == filled.misses   # every one of them ahead
+    spec.compute(**spec.values(speed_kmh=90 - 2 * step))  # two steps back: not ahead
+    assert spec.compute.cache_info().misses == filled.misses + 1
 
 
 def test_changes_that_come_together_are_drawn_once_with_the_latest_value():
