@@ -113,7 +113,8 @@ def time_update(name, spec, values_list):
     """Per-move kernel-side times (s) of the live slider: ``ridelib.widgets.show(name)`` on
     ipympl's canvas, each move setting the slider widgets as the page does; one move is the
     figure's compute, its draw, the redraw of the changed artists on the stored background
-    and the PNG diff ipympl sends (``box.timings``). Also the number of full renders."""
+    and the PNG diff ipympl sends (``box.timings``). Also the number of moves that made the
+    background again (a full render, or the static artists on the frame's picture)."""
     from ridelib import widgets
 
     clear_ridelib_caches()
@@ -123,7 +124,7 @@ def time_update(name, spec, values_list):
         for k, v in values.items():
             if box.sliders[k].value != v:
                 box.sliders[k].value = v
-    return box.timings[n0:], box.live.full_draws
+    return box.timings[n0:], box.live.full_draws + box.live.composed
 
 
 def time_inline(name, values_list):
@@ -265,8 +266,8 @@ def run(n_moves: int = 20) -> str:
         "- **update (kernel)** = one move of the live slider, `ridelib.widgets.show(name)` on "
         "ipympl's canvas with the slider widget set as the page sets it: compute, the "
         "figure's draw, the changed artists drawn on the stored background and the PNG diff "
-        "ipympl sends (`box.timings`); 'full renders' counts the moves that had to render "
-        "the whole figure (the background changed). Target <= "
+        "ipympl sends (`box.timings`); 'new backgrounds' counts the moves whose background "
+        "changed (made again on the frame's picture, or a full render). Target <= "
         f"{UPDATE_TARGET_MS:g} ms (the page adds the trip through the server and the "
         "browser: see the JupyterLab section for the latency a user feels).",
         "- **old route** = what the sliders did before: a new figure (`figures.render`) "
@@ -291,7 +292,7 @@ def run(n_moves: int = 20) -> str:
 
 
 HEADER = ["figure", "notebook", "sliders", "compute median ms", "compute max ms",
-          "update (kernel) median ms", "update max ms", "full renders", "targets met",
+          "update (kernel) median ms", "update max ms", "new backgrounds", "targets met",
           "old route: render + tight PNG, median ms"]
 
 
