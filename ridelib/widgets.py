@@ -47,11 +47,15 @@ LINK_DELAY_S = 0.4
 #: positions around the current one are prepared, nearest first: one step either side of
 #: the slider moved last computed and drawn into kept frames
 #: (:meth:`ridelib.figures.LiveFigure.prerender`), up to FILL_STEPS steps onwards (the way it
-#: moved) computed (figures whose compute is cached), then one step of every other slider
-#: drawn. One compute or one drawing per turn of the kernel's event loop, so a key press or
-#: a drag is served between two of them: the next key press finds its picture ready and
-#: costs only the diff sent to the page.
+#: moved) computed (figures whose compute is cached), then, after OTHERS_IDLE_S of rest,
+#: one step of every other slider drawn. One compute or one drawing per turn of the kernel's
+#: event loop, so a key press or a drag is served between two of them: the next key press
+#: finds its picture ready and costs only the diff sent to the page.
 FILL_IDLE_S = 0.08
+#: The other sliders' steps are drawn ahead only once the sliders have rested this long (s):
+#: drawn at once, they ran into the moved slider's next key press and competed with the page
+#: for the 2 cores (the seat figure, 3 sliders: keys median 121-127 -> 62-75 ms).
+OTHERS_IDLE_S = 0.6
 #: Positions computed ahead per rest: up to this many steps onwards of the slider moved last
 #: (either side when the box is shown). A key press moves one step (and going back shows a
 #: kept frame, see LiveFigure); a further reach keeps a core busy after every move (the
@@ -366,9 +370,9 @@ def show(name: str, *, route: str | None = None, **initial):
 
     def start_fill():
         """Once the sliders rest: draw ahead the positions one step either side of the
-        slider moved last and compute those up to FILL_STEPS steps onwards, then draw one
-        step of every other slider (just shown: one step of every slider, then two
-        computed)."""
+        slider moved last and compute those up to FILL_STEPS steps onwards, then (after
+        OTHERS_IDLE_S of rest) draw one step of every other slider (just shown: one step of
+        every slider, then two computed)."""
         loop = _loop()
         if loop is None:
             return
@@ -391,6 +395,8 @@ def show(name: str, *, route: str | None = None, **initial):
             order = fill_order(spec, here)
         tasks = []
         for values in order:
+            if moved is not None and values not in mine and (None, None) not in tasks:
+                tasks.append((None, None))  # the other sliders: after a longer rest
             if cached:
                 tasks.append((spec.compute, values))
             if values in draw:
@@ -406,6 +412,15 @@ def show(name: str, *, route: str | None = None, **initial):
         if task is None:
             return
         do, values = task
+        if do is None:
+            wait = box._last + OTHERS_IDLE_S - time.perf_counter()
+            if wait > 0:
+                _loop().call_later(wait, fill, run)
+                return
+            task = next(box._fill, None)
+            if task is None:
+                return
+            do, values = task
         do(**values)
         # one compute or one drawing per turn of the event loop: a message that came
         # meanwhile is served before the next one (a turn is 5-60 ms)

@@ -291,8 +291,9 @@ def test_slider_values_from_the_page_are_not_echoed_but_kernel_values_are_sent()
 
 def test_a_resting_slider_has_its_next_positions_drawn_ahead():
     """In a kernel (a running event loop): once shown, one step of every slider is drawn
-    ahead; after a move, one step either side of the moved slider and of every other slider
-    (the next key press then shows a kept frame, no compute or draw)."""
+    ahead; after a move, one step either side of the moved slider, and of every other slider
+    once the sliders have rested OTHERS_IDLE_S (the next key press then shows a kept frame,
+    no compute or draw)."""
     import asyncio
 
     from ridelib import figures
@@ -306,6 +307,8 @@ def test_a_resting_slider_has_its_next_positions_drawn_ahead():
         assert shown_ahead >= 4  # speed down/up, road down/up, exposure down/up (at an end: 1)
         box.sliders["speed_kmh"].value += spec.sliders["speed_kmh"].step   # drawn ahead
         await asyncio.sleep(0)
+        await asyncio.sleep(widgets.OTHERS_IDLE_S / 2)
+        assert box.live.frames_ahead - shown_ahead <= 1  # the other sliders not yet
         await asyncio.sleep(widgets.FILL_IDLE_S + 3.0)
         reused = box.live.frames_reused
         assert reused == 1
