@@ -378,49 +378,40 @@ def show(name: str, *, route: str | None = None, **initial):
             return
         cached = hasattr(spec.compute, "cache_info")
         here, moved = live.values, box._moved
-        near = fill_order(spec, here, steps=1, first=moved)
-        draw = near
-        if moved is not None:
-            # the slider being moved first (one step drawn, two computed), then one step of
-            # each other slider drawn: the first move of another slider would otherwise be
-            # a compute and often a full render (what it changes was background so far)
-            s, at = spec.sliders[moved], _index(spec.sliders[moved], here[moved])
-            # beyond one step only onwards (the way it moved): a compute behind it (up to
-            # 100 ms for an engine speed) was what the next key press waited for
-            mine = [v for v in fill_order(spec, here, only=moved)
-                    if abs(_index(s, v[moved]) - at) <= 1
-                    or (_index(s, v[moved]) - at) * box._step > 0]
-            order = [*mine, *(v for v in near if v not in mine)]
-        else:  # just shown: any slider may be the first to move
-            order = fill_order(spec, here)
-        tasks = []
-        for values in order:
-            if moved is not None and values not in mine and (None, None) not in tasks:
-                tasks.append((None, None))  # the other sliders: after a longer rest
-            if cached:
-                tasks.append((spec.compute, values))
-            if values in draw:
-                tasks.append((live.prerender, values))
-        box._fill = iter(tasks)
+        near = fill_order(spec, here, steps=1, first=moved)  # the positions drawn ahead
+        if moved is None:  # just shown: any slider may be the first to move
+            now, after_rest = fill_order(spec, here), []
+        else:
+            # the moved slider one step either side and, beyond, only onwards (the way it
+            # moved): a compute behind it (up to 100 ms for an engine speed) was what the
+            # next key press waited for; the other sliders' steps once the sliders rested
+            s = spec.sliders[moved]
+            at = _index(s, here[moved])
+            now = [v for v in fill_order(spec, here, only=moved)
+                   if (d := _index(s, v[moved]) - at) in (-1, 1) or d * box._step > 0]
+            after_rest = [v for v in near if v not in now]
+
+        def tasks(positions):
+            for values in positions:
+                if cached:
+                    yield spec.compute, values
+                if values in near:
+                    yield live.prerender, values
+
+        box._fill = iter([*tasks(now), *([(None, None)] if after_rest else []),
+                          *tasks(after_rest)])
         box._fill_run += 1
         loop.call_later(FILL_IDLE_S, fill, box._fill_run)
 
     def fill(run):
         if run != box._fill_run or box._pending:
             return  # moved again meanwhile: that move started a new fill
-        task = next(box._fill, None)
-        if task is None:
-            return
-        do, values = task
+        do, values = next(box._fill, (None, {}))
         if do is None:
-            wait = box._last + OTHERS_IDLE_S - time.perf_counter()
-            if wait > 0:
-                _loop().call_later(wait, fill, run)
-                return
-            task = next(box._fill, None)
-            if task is None:
-                return
-            do, values = task
+            if values is None:  # the other sliders' part: once the sliders rested long
+                wait = box._last + OTHERS_IDLE_S - time.perf_counter()
+                _loop().call_later(max(wait, 0.002), fill, run)
+            return
         do(**values)
         # one compute or one drawing per turn of the event loop: a message that came
         # meanwhile is served before the next one (a turn is 5-60 ms)

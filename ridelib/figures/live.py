@@ -310,23 +310,25 @@ class LiveFigure:
     def render(self, *, show: bool = True) -> None:
         """Render the whole figure (background and animated artists); ``show=False``
         renders into the canvas' buffer only (Agg's draw: a widget canvas sends nothing)."""
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-
         self.full_draws += 1
         self._behind = None
         if show:
             self.fig.canvas.draw()
         else:
-            FigureCanvasAgg.draw(self.fig.canvas)
+            self._render_quietly()
         self._keep_frame()
+
+    def _render_quietly(self) -> None:
+        """Agg's draw into the canvas' buffer: a widget canvas's own draw would send it."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg.draw(self.fig.canvas)
 
     def _frame_picture(self):
         """The frame alone (axes, ticks, tick and axis labels, grid, colour bars: what every
         position shares, see :func:`_frame`), rendered once per size and frame with the
         drawn artists hidden. It is most of a full render's cost (the seat figure: 230 of
         256 ms; log-axis tick labels are mathtext)."""
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-
         key = (tuple(self.fig.bbox.bounds), self._frame)
         if self._frame_bg is not None and self._frame_bg[0] == key:
             return self._frame_bg[1]
@@ -335,7 +337,7 @@ class LiveFigure:
         try:
             for a in hidden:
                 a.set_visible(False)
-            FigureCanvasAgg.draw(self.fig.canvas)
+            self._render_quietly()
         finally:
             for a in hidden:
                 a.set_visible(True)
@@ -398,9 +400,9 @@ class LiveFigure:
         return True
 
     def _redraw(self, values, *, show: bool) -> None:
-        """Compute and draw ``values``; only the changed artists are drawn again (a full
-        render when the background changed); the picture is kept as the frame of
-        ``values`` and, with ``show``, sent (the canvas' blit or draw)."""
+        """Compute and draw ``values``; only the changed artists are drawn again (the
+        background made again when it changed, :meth:`_compose`); the picture is kept as the
+        frame of ``values`` and, with ``show``, sent (the canvas' blit or draw)."""
         self._behind = None
         old_animated = {}
         for a in self._animated:
