@@ -34,7 +34,7 @@ import functools
 
 import numpy as np
 
-from . import _checks, params, road, spectra, units
+from . import _checks, _memo, params, road, spectra, units
 from ._generated import half_car as _gen
 
 PARAM_FILE = "half_car.toml"
@@ -213,11 +213,17 @@ def wheelbase_filter_zeros_hz(speed_kmh: float, wheelbase_m: float, f_max_hz: fl
 def receptances(freq_hz, car: HalfCar | None = None) -> np.ndarray:
     """``Q / Y`` (complex, shape ``(n, 4, 2)``): DOF response per front and per rear road input.
 
-    ``(-w^2 M + i w C + K) Q = (Ky + i w Cy) Y``, solved at every frequency.
+    ``(-w^2 M + i w C + K) Q = (Ky + i w Cy) Y``, solved at every frequency (kept for the
+    last grids and cars, read-only: a seat slider asks for the same grid at every position).
     """
     f = np.asarray(freq_hz, dtype=float)
     _checks.non_negative("freq_hz", f)
-    M, C, K, Ky, Cy = _car(car).matrices()
+    return _receptances(f, _car(car))
+
+
+@_memo.on_grid()
+def _receptances(f, car: HalfCar) -> np.ndarray:
+    M, C, K, Ky, Cy = car.matrices()
     w = 2 * np.pi * np.atleast_1d(f).ravel()[:, None, None]
     Z = -(w**2) * M + 1j * w * C + K
     return np.linalg.solve(Z, Ky + 1j * w * Cy).reshape(*f.shape, 4, 2)

@@ -32,7 +32,7 @@ import functools
 import numpy as np
 from scipy import signal as _signal
 
-from . import _checks, iso2631_1974, params, units
+from . import _checks, _memo, iso2631_1974, params, units
 from ._io import data_path
 
 ISO_FILE = "iso2631_1997.toml"
@@ -129,9 +129,15 @@ def weighting(freq_hz, axis: str = "vertical") -> np.ndarray:
     """
     f = np.asarray(freq_hz, dtype=float)
     _checks.non_negative("freq_hz", f)
+    return _weighting(f, _weighting_name(axis))
+
+
+@_memo.on_grid()
+def _weighting(f, name: str) -> np.ndarray:
+    # kept per grid: a seat position or a speed weighs the same PSD grid every time
     s = units.jw(f)
     out = np.ones_like(s)
-    for b, a, _ in load_weighting(axis).sections():
+    for b, a, _ in load_weighting(name).sections():
         out = out * np.polyval(b, s) / np.polyval(a, s)
     return out
 

@@ -37,7 +37,7 @@ import functools
 
 import numpy as np
 
-from . import _checks, params
+from . import _checks, _memo, params
 from . import iso2631_1997 as iso97
 from ._generated import seat as _gen
 
@@ -171,6 +171,11 @@ def receptances(freq_hz, cushion: Cushion | None = None,
     """``Q / U`` (complex, shape ``(..., 5)``): every DOF per unit floor displacement."""
     f = np.asarray(freq_hz, dtype=float)
     _checks.non_negative("freq_hz", f)
+    return _receptances(f, *_pair(cushion, occupant))
+
+
+@_memo.on_grid()
+def _receptances(f, cushion: Cushion, occupant: Occupant) -> np.ndarray:
     M, C, K, Ku, Cu = matrices(cushion, occupant)
     w = 2 * np.pi * np.atleast_1d(f).ravel()[:, None, None]
     Q = np.linalg.solve(-(w**2) * M + 1j * w * C + K, Ku + 1j * w * Cu)[..., 0]

@@ -33,17 +33,16 @@ def band_index(centres_hz) -> np.ndarray:
     ValueError
         If a centre is not one of the nominal 1/3-octave labels between 1 and 80 Hz.
     """
-    centres = np.atleast_1d(np.asarray(centres_hz, dtype=float))
-    idx = []
-    for c in centres:
-        hit = np.flatnonzero(np.isclose(NOMINAL_CENTRES_HZ, c, rtol=1e-6))
-        if hit.size == 0:
-            raise ValueError(
-                f"band centre {c:g} Hz is not a nominal 1/3-octave centre in 1-80 Hz; "
-                f"allowed: {NOMINAL_CENTRES_HZ.tolist()}"
-            )
-        idx.append(int(hit[0]))
-    return np.array(idx)
+    centres = np.atleast_1d(np.asarray(centres_hz, dtype=float)).ravel()
+    hit = np.isclose(NOMINAL_CENTRES_HZ[None, :], centres[:, None], rtol=1e-6)
+    found = hit.any(axis=1)
+    if not found.all():
+        c = centres[np.flatnonzero(~found)[0]]
+        raise ValueError(
+            f"band centre {c:g} Hz is not a nominal 1/3-octave centre in 1-80 Hz; "
+            f"allowed: {NOMINAL_CENTRES_HZ.tolist()}"
+        )
+    return np.argmax(hit, axis=1)
 
 
 def band_edges(centres_hz=NOMINAL_CENTRES_HZ) -> np.ndarray:

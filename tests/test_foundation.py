@@ -144,3 +144,52 @@ def test_a_parameter_file_changed_on_disk_is_read_again(tmp_path):
     f.write_text('a = { value = 2.0, unit = "m", status = "paper" }\n')
     with pytest.raises(ValueError, match="lacks"):
         params.read_table(f)
+
+
+def test_memo_on_grid_keeps_by_value_and_shares_read_only():
+    import numpy as np
+
+    from ridelib import _memo
+
+    calls = []
+
+    @_memo.on_grid(maxsize=2)
+    def square(f, scale):
+        calls.append(scale)
+        return scale * f**2
+
+    a = square(np.array([1.0, 2.0]), 3.0)
+    b = square(np.array([1.0, 2.0]), 3.0)          # another array, the same values: kept
+    assert b is a and calls == [3.0] and not a.flags.writeable
+    np.testing.assert_array_equal(square(np.array([1.0, 3.0]), 3.0), [3.0, 27.0])
+    assert calls == [3.0, 3.0]
+    assert square(np.array(2.0), 1.0).shape == ()   # a 0-d grid keeps its shape
+    square(np.array([1.0]), [1.0])                  # unhashable argument: computed, not kept
+    square(np.array([1.0]), [1.0])
+    assert calls[-2:] == [[1.0], [1.0]]
+
+
+def test_kept_receptances_equal_a_fresh_solve():
+    """half_car and seat keep their receptances per grid: the kept ones are those of a new
+    solve, per car (another car is another entry)."""
+    import numpy as np
+
+    from ridelib import half_car, seat
+
+    f = np.linspace(0.5, 30, 7)
+    car = half_car.load()
+    stiff = half_car.load(ksf_n_per_m=2 * car.ksf_n_per_m)
+    for c in (car, stiff):
+        kept = half_car.receptances(f, c)
+        M, C, K, Ky, Cy = c.matrices()
+        w = 2 * np.pi * f[:, None, None]
+        np.testing.assert_allclose(kept, np.linalg.solve(-(w**2) * M + 1j * w * C + K,
+                                                         Ky + 1j * w * Cy), rtol=1e-13)
+    assert not np.allclose(half_car.receptances(f, car), half_car.receptances(f, stiff))
+    cushion, occupant = seat.load_cushion(), seat.load_occupant()
+    M, C, K, Ku, Cu = seat.matrices(cushion, occupant)
+    w = 2 * np.pi * f[:, None, None]
+    fresh = np.linalg.solve(-(w**2) * M + 1j * w * C + K, Ku + 1j * w * Cu)[..., 0]
+    np.testing.assert_allclose(seat.receptances(f), fresh, rtol=1e-13)
+    soft = seat.load_cushion(kc_n_per_m=0.5 * cushion.kc_n_per_m)
+    assert not np.allclose(seat.transmissibility(f, soft), seat.transmissibility(f))

@@ -22,7 +22,7 @@ PKG = ROOT / "ridelib"
 #: ARCHITECTURE.md).
 RANKS = {
     # foundation
-    "ridelib": 0, "ridelib._checks": 0, "ridelib._io": 0, "ridelib.params": 0,
+    "ridelib": 0, "ridelib._checks": 0, "ridelib._io": 0, "ridelib._memo": 0, "ridelib.params": 0,
     "ridelib.units": 0, "ridelib.paper": 0, "ridelib._generated": 0,
     # lumped-model toolkit and signal tools
     "ridelib.lumped": 10, "ridelib.spectra": 10, "ridelib.calibration": 10,
