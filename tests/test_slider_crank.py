@@ -29,9 +29,41 @@ def test_generated_numerics_equal_sympy(fn):
     values["l_m"] = values["r_m"] * rng.uniform(2.5, 5.0, n)
     args = [values[a.name] for a in fn.args]
     got = getattr(gen, fn.name)(*args)
-    ref = sp.lambdify(fn.args, fn.expr, "mpmath")
-    want = np.array([float(ref(*[float(a[i]) for a in args])) for i in range(n)])
-    np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-12 * np.max(np.abs(want)))
+    exprs = fn.expr if isinstance(fn.expr, tuple) else (fn.expr,)   # one or several outputs
+    got = got if isinstance(fn.expr, tuple) else (got,)
+    assert len(got) == len(exprs)
+    for g, expr in zip(got, exprs, strict=True):
+        ref = sp.lambdify(fn.args, expr, "mpmath")
+        want = np.array([float(ref(*[float(a[i]) for a in args])) for i in range(n)])
+        np.testing.assert_allclose(g, want, rtol=1e-11, atol=1e-12 * np.max(np.abs(want)))
+
+
+def test_joint_torques_equal_the_separate_ones():
+    """engine.slider_crank.torques (one pass) gives gas_torque's and inertia_torque's numbers,
+    for both formulas, on (cylinders, samples) angles."""
+    from ridelib import engine
+    from ridelib.engine import slider_crank as esc
+
+    geom = engine.geometry()
+    rng = np.random.default_rng(3)
+    ang = rng.uniform(-360, 360, (4, 300))
+    p = rng.uniform(0.3e5, 60e5, (4, 300))
+    for formula in ("exact", "paper"):
+        gas, inr = esc.torques(ang, p, 2750.0, geom, formula=formula)
+        np.testing.assert_allclose(gas, esc.gas_torque(ang, p, geom, formula=formula),
+                                   rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(inr, esc.inertia_torque(ang, 2750.0, geom, formula=formula),
+                                   rtol=1e-12, atol=1e-9)
+        assert gas.shape == inr.shape == ang.shape
+
+
+def test_generated_outputs_broadcast_to_every_input():
+    """An output that does not hold an input still has the inputs' broadcast shape (the
+    generated code adds a zero of the missing inputs only)."""
+    th, r, l = np.linspace(0, 6, 7), 0.04, 0.15
+    gas, inr = gen.torques_exact(th, r, l, 1e4, np.full((3, 1), 300.0), 0.5)
+    assert gas.shape == inr.shape == (3, 7)
+    np.testing.assert_allclose(gas[0], gen.gas_torque_exact(th, r, l, 1e4), rtol=1e-14)
 
 
 def test_gas_torque_equals_closed_form_of_the_issue():

@@ -100,5 +100,4 @@ def bounce_pitch_frequencies_hz(m, I, a, b, ksf, ksr, ktf, ktr):
     _x12 = I*_x7 + I*_x8 + _x10*_x11*ktr + _x10*_x9*ktf + _x11*_x8*m + _x6*ktf + _x6*ktr + _x7*_x9*m
     _x13 = sqrt(_x12**2*_x5 - 4*_x3*_x6*m*(_x11 + _x9 + 2*a*b))/sqrt(_x4)
     _x14 = (1/4)*sqrt(2)/(pi*sqrt(I)*sqrt(m))
-    _z = 0.0 * (m + I + a + b + ksf + ksr + ktf + ktr)
-    return (_x14*sqrt(_x12*_x5 - _x13) + _z, _x14*sqrt(_x12*_x5 + _x13) + _z,)
+    return (_x14*sqrt(_x12*_x5 - _x13), _x14*sqrt(_x12*_x5 + _x13),)

@@ -65,8 +65,7 @@ def transfer_functions(omega, ms, mu, ks, cs, kt):
     _x6 = _x3*kt
     _x7 = _x5*kt
     _x8 = _x0*_x7
-    _z = 0.0 * (omega + ms + mu + ks + cs + kt)
-    return (-_x5*_x6 + _z, -_x8 + _z, _x1*_x8 + _z, -_x2*_x7 + _z, _x7*(_x4 + _x6) + _z,)
+    return (-_x5*_x6, -_x8, _x1*_x8, -_x2*_x7, _x7*(_x4 + _x6),)
 
 
 def undamped_natural_frequencies_hz(ms, mu, ks, kt):
@@ -75,8 +74,7 @@ def undamped_natural_frequencies_hz(ms, mu, ks, kt):
     _x1 = _x0 + ks*mu + kt*ms
     _x2 = sqrt(-4*_x0*kt*mu + _x1**2)
     _x3 = (1/4)*sqrt(2)/(pi*sqrt(ms)*sqrt(mu))
-    _z = 0.0 * (ms + mu + ks + kt)
-    return (_x3*sqrt(_x1 - _x2) + _z, _x3*sqrt(_x1 + _x2) + _z,)
+    return (_x3*sqrt(_x1 - _x2), _x3*sqrt(_x1 + _x2),)
 
 
 def stiffnesses_for_frequencies(ms, mu, f1, f2):
@@ -86,5 +84,4 @@ def stiffnesses_for_frequencies(ms, mu, f1, f2):
     _x2 = f2**2
     _x3 = sqrt(mu)*sqrt(-4*_x0*_x2*ms - 2*_x1*_x2 + f1**4*mu + f2**4*mu)
     _x4 = 2*pi**2
-    _z = 0.0 * (ms + mu + f1 + f2)
-    return (_x4*ms*(_x1 + _x2*mu - _x3)/(ms + mu) + _z, _x4*(_x3 + mu*(_x0 + _x2)) + _z,)
+    return (_x4*ms*(_x1 + _x2*mu - _x3)/(ms + mu), _x4*(_x3 + mu*(_x0 + _x2)),)

@@ -29,5 +29,4 @@ def transfer_functions(omega, ms, mu, ks, cs, c_sky, kt):
     _x7 = _x4*kt
     _x8 = _x6*kt
     _x9 = _x1*_x8
-    _z = 0.0 * (omega + ms + mu + ks + cs + c_sky + kt)
-    return (-_x6*_x7 + _z, -_x9 + _z, _x2*_x9 + _z, -_x8*omega*(_x0 - _x3 + ms*omega) + _z, _x8*(_x5 + _x7) + _z,)
+    return (-_x6*_x7, -_x9, _x2*_x9, -_x8*omega*(_x0 - _x3 + ms*omega), _x8*(_x5 + _x7),)

@@ -28,7 +28,15 @@ MAX_CYLINDERS = 16
 def wrap_deg(angle_deg) -> np.ndarray:
     """Angle (deg) wrapped into [-360, 360): one four-stroke cycle centred on firing TDC."""
     half_cycle_deg = units.CYCLE_DEG / 2
-    return np.mod(np.asarray(angle_deg, float) + half_cycle_deg, units.CYCLE_DEG) - half_cycle_deg
+    y = np.array(angle_deg, dtype=float)   # a copy, worked on in place
+    y += half_cycle_deg
+    # y - 720 floor(y / 720), in place: np.mod's exact remainder took twice as long on the
+    # (cylinders, samples) angles of every record; the clip keeps a rounding at a cycle's
+    # end inside [0, 720)
+    y -= units.CYCLE_DEG * np.floor(y / units.CYCLE_DEG)
+    np.clip(y, 0.0, np.nextafter(units.CYCLE_DEG, 0.0), out=y)
+    y -= half_cycle_deg
+    return y if y.ndim else y[()]
 
 
 @dataclasses.dataclass(frozen=True)

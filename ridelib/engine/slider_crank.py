@@ -85,6 +85,24 @@ def inertia_torque(angle_deg, rpm, geom: EngineGeometry, *, formula: str = "exac
               geom.reciprocating_mass_kg)
 
 
+def torques(angle_deg, pressure_pa, rpm, geom: EngineGeometry, *, formula: str = "exact"):
+    """Gas and inertia torques of one cylinder together: ``(gas, inertia)`` (N m).
+
+    The same numbers as :func:`gas_torque` and :func:`inertia_torque` (to rounding); the
+    exact formula's sine, cosine and root are taken once for both, which was a third of a
+    new engine speed's compute for the sliders (every record's torques, twice per speed).
+    """
+    require_geometry(geom)
+    _checks.positive("rpm", rpm)
+    _checks.one_of("formula", formula, FORMULAS)
+    if formula != "exact":
+        return (gas_torque(angle_deg, pressure_pa, geom, formula=formula),
+                inertia_torque(angle_deg, rpm, geom, formula=formula))
+    force_n = (np.asarray(pressure_pa, float) - geom.crankcase_pressure_pa) * geom.piston_area_m2
+    return _sc.torques_exact(np.radians(angle_deg), geom.crank_radius_m, geom.conrod_m, force_n,
+                             units.rpm_to_rad_s(rpm), geom.reciprocating_mass_kg)
+
+
 def series_error(lam, n_theta: int = 2048) -> dict:
     """Peak error of Eq. (3) and Eq. (4) against the exact slider crank, as a function of r/l.
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import _checks, units
 from .pressure_trace import PressureTrace
-from .slider_crank import gas_torque, inertia_torque
+from .slider_crank import torques
 
 #: Sample rate of the torque series handed to the driveline, Hz.
 TORQUE_FS_HZ = 10_000.0
@@ -92,8 +92,7 @@ def cylinder_torques(tr: PressureTrace, fs_hz: float = TORQUE_FS_HZ, *,
     t_s = np.arange(n) / fs_hz
     p_pa = tr.cylinder_pressures(t_s)
     ang_deg = tr.cylinder_angle_deg(t_s)
-    gas_nm = gas_torque(ang_deg, p_pa, geom, formula=formula)
-    inr_nm = inertia_torque(ang_deg, tr.rpm, geom, formula=formula)
+    gas_nm, inr_nm = torques(ang_deg, p_pa, tr.rpm, geom, formula=formula)
     t_cycle_s = units.cycle_s(tr.rpm)
     # the last sample stands for one sample step of the resampling ...
     n_whole = np.floor((t_s[-1] + 1 / fs_hz) / t_cycle_s)

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
 
 GENERATED_DIR = Path(__file__).resolve().parent.parent / "_generated"
 
@@ -43,6 +44,16 @@ class _Printer(NumPyPrinter):
     def __init__(self):
         super().__init__({"fully_qualified_modules": False, "inline": True})
 
+    def _print_Pow(self, expr, rational=False):
+        # x**(3/2) is numpy's power(), some 10 x a multiply and a square root on the slider
+        # crank's (cylinders, samples) arrays: print it as x*sqrt(x) (equal to rounding)
+        base, exp = expr.as_base_exp()
+        if exp.is_Rational and exp.q == 2 and abs(exp.p) == 3:
+            b = self.parenthesize(base, PRECEDENCE["Mul"])
+            prod = f"({b}*sqrt({self._print(base)}))"   # one operand, wherever it stands
+            return prod if exp.p > 0 else f"(1/{prod})"
+        return super()._print_Pow(expr, rational=rational)
+
 
 def _render_function(fn: Function) -> str:
     printer = _Printer()
@@ -61,12 +72,37 @@ def _render_function(fn: Function) -> str:
     lines = [f"def {fn.name}({argnames}):", f'    """{fn.doc}"""']
     for sym, e in subs:
         lines.append(f"    {printer.doprint(sym)} = {printer.doprint(e)}")
-    # Broadcast every entry (constants too) to the common shape of the inputs.
-    if fn.args:
+    # Broadcast every entry (constants too) to the common shape of the inputs; an entry
+    # that holds every input (after the common subexpressions) has that shape already, and
+    # the extra array operations were a fifth of a torque's cost
+    defined, memo = dict(subs), {}
+
+    def inputs(e):
+        out = set()
+        for sym in e.free_symbols:
+            if sym not in defined:
+                out.add(sym)
+            else:
+                if sym not in memo:
+                    memo[sym] = inputs(defined[sym])
+                out |= memo[sym]
+        return out
+
+    missing = [[a for a in fn.args if a not in inputs(e)] for e in reduced]
+    if kind == "matrix":  # small parameter matrices: every entry through the shared zero
+        missing = [list(fn.args)] * len(reduced)
+    if any(len(m) == len(fn.args) > 0 for m in missing):   # constants: one shared zero
         lines.append("    _z = 0.0 * (" + " + ".join(printer.doprint(a) for a in fn.args) + ")")
-        outs = [f"{printer.doprint(e)} + _z" for e in reduced]
-    else:
-        outs = [printer.doprint(e) for e in reduced]
+
+    def broadcast(m):
+        if not m:
+            return ""
+        if len(m) == len(fn.args):
+            return " + _z"
+        return " + 0.0 * " + "(" * (len(m) > 1) + " + ".join(printer.doprint(a) for a in m) \
+            + ")" * (len(m) > 1)
+
+    outs = [printer.doprint(e) + broadcast(m) for e, m in zip(reduced, missing, strict=True)]
     if kind == "scalar":
         lines.append(f"    return {outs[0]}")
     elif kind == "tuple":

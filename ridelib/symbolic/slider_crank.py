@@ -116,6 +116,10 @@ def generated() -> list[Function]:
                  "Exact gas torque (N m) of a gas force force_n (N) on the piston."),
         Function("inertia_torque_exact", [theta, r, l, omega, m_r], inertia_torque_exact,
                  "Exact inertia torque (N m) of the reciprocating mass m_r (kg) at speed omega."),
+        Function("torques_exact", [theta, r, l, force, omega, m_r],
+                 (gas_torque_exact, inertia_torque_exact),
+                 "Exact gas and inertia torques (N m), one pass over the angles (shared sine, "
+                 "cosine and root)."),
         Function("gas_torque_eq3", [theta, r, l, force], gas_torque_eq3,
                  "Gas torque of Eq. (3) of the paper (first order in r/l) (N m)."),
         Function("inertia_torque_eq4", [theta, r, l, omega, m_r], inertia_torque_eq4,
