@@ -276,6 +276,23 @@ def _index(s, value) -> int:
     return int(np.argmin(np.abs(np.asarray(grid, dtype=float) - float(value))))
 
 
+@functools.cache
+def one_blas_thread():
+    """Limit numpy's and scipy's BLAS to one thread for the rest of this process (once).
+
+    A slider's linear algebra is small (at most 36 states). After each call a second
+    OpenBLAS thread spins for about 50 ms: a 3 ms seat compute cost 55 ms of CPU, and on a
+    2-core machine that core is the one the browser needs to draw the figure (drags of the
+    seat's position ran at 9 updates/s). :func:`show` calls this; undo it with
+    ``threadpoolctl.threadpool_limits(None)`` before heavy linear algebra of your own.
+    """
+    import numpy.linalg  # noqa: F401 - load both BLAS builds, so that both are limited
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def _loop():
     """The kernel's running event loop, or None (tests, scripts: linked figures are then
     updated at once)."""
@@ -307,6 +324,7 @@ def show(name: str, *, route: str | None = None, **initial):
 
     spec = figures.get(name)
     spec.values(**initial)  # ValueError naming an unknown slider
+    one_blas_thread()
     route = route or _default_route()
     if route not in ROUTES:
         raise ValueError(f"route={route!r}; allowed: {list(ROUTES)}")
@@ -324,6 +342,7 @@ def show(name: str, *, route: str | None = None, **initial):
     live = figures.LiveFigure(name, fig, {k: w.value for k, w in sliders.items()})
     t0 = time.perf_counter()
     live.render()
+    live.prepare()  # at the cell's run, not at the first key that changes the background
     status = W.HTML(layout=W.Layout(min_height="1.6em"))
     box = _box_class()([W.HTML(_CSS), *sliders.values(), view, status])
     box.add_class("rl-sliders")

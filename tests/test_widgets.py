@@ -327,3 +327,49 @@ def test_a_resting_slider_has_its_next_positions_drawn_ahead():
         assert box.live.frames_reused == reused + 2
 
     asyncio.run(scenario())
+
+
+def test_show_limits_the_blas_to_one_thread():
+    """A second OpenBLAS thread spins ~50 ms after each small product, on the core the
+    browser needs; the live sliders run with one (numpy's and scipy's BLAS both)."""
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    widgets.show("fig3a", route="image")
+    blas = [i for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"]
+    assert blas and all(i["num_threads"] == 1 for i in blas), blas
+
+
+def test_a_value_the_page_sends_off_the_grid_finds_the_frame_drawn_ahead():
+    """The page's slider sends 1.2500000000000002 for the grid's 1.25: the figure snaps it,
+    so the frame drawn ahead at 1.25 is shown, nothing computed or drawn."""
+    from ridelib import figures
+
+    spec = figures.get("seat")
+    assert spec.values(seat_behind_front_axle_m=1.2500000000000002)[
+        "seat_behind_front_axle_m"] == 1.25
+    assert spec.values(seat_behind_front_axle_m=1.234)["seat_behind_front_axle_m"] == 1.234
+    box = widgets.show("seat", route="image")
+    live = box.live
+    assert live.prerender(seat_behind_front_axle_m=1.2)
+    reused, full = live.frames_reused, live.full_draws
+    box.sliders["seat_behind_front_axle_m"].value = 1.2000000000000002
+    assert live.frames_reused == reused + 1 and live.full_draws == full
+    assert live.values["seat_behind_front_axle_m"] == 1.2
+
+
+def test_the_frames_picture_is_made_when_shown_and_the_picture_kept():
+    """show renders the frame's picture at once (the first background made again then needs
+    no render: it was 200-300 ms at the seat's first position move), and leaves the canvas
+    with the figure's picture."""
+    import numpy as np
+
+    box = widgets.show("seat", route="image")
+    live = box.live
+    assert live._frame_bg is not None      # made by show
+    canvas = box.figure.canvas
+    before = np.asarray(canvas.buffer_rgba()).copy()
+    live.prepare()
+    np.testing.assert_array_equal(np.asarray(canvas.buffer_rgba()), before)
+    renders = []
+    live._render_quietly = lambda: renders.append(1)
+    live._compose(show=False)
+    assert not renders and live.composed == 1

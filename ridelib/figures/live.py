@@ -324,6 +324,14 @@ class LiveFigure:
 
         FigureCanvasAgg.draw(self.fig.canvas)
 
+    def prepare(self) -> None:
+        """Render the frame's picture now (:meth:`_frame_picture`), leaving the canvas as it
+        is: the first background made again then costs a compose (~50 ms), not the frame's
+        render too (the seat's first move of its position: 320 ms in the browser)."""
+        shown = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        self._frame_picture()
+        self.fig.canvas.restore_region(shown)
+
     def _frame_picture(self):
         """The frame alone (axes, ticks, tick and axis labels, grid, colour bars: what every
         position shares, see :func:`_frame`), rendered once per size and frame with the

@@ -38,6 +38,19 @@ class Slider:
             grid = [int(g) for g in grid]
         return grid
 
+    def snap(self, value):
+        """``value`` as :meth:`positions` gives it when it is one of them up to rounding: the
+        page's slider sends 1.2500000000000002 (its own steps' sums), and that missed the
+        position computed and drawn ahead at 1.25. Any other value is returned as given."""
+        try:
+            k = round((float(value) - self.min) / self.step)
+        except (TypeError, ValueError):
+            return value
+        grid = self.positions()
+        if 0 <= k < len(grid) and abs(float(value) - grid[k]) <= 1e-9 * abs(self.step):
+            return grid[k]
+        return value
+
 
 @dataclasses.dataclass(frozen=True)
 class Choice:
@@ -136,6 +149,9 @@ class Figure:
         if unknown:
             raise ValueError(f"figure {self.name!r} has no slider {sorted(unknown)}; "
                              f"sliders: {list(self.sliders)}")
+        given = {k: s.snap(given[k]) for k, s in self.sliders.items()
+                 if k in given and isinstance(s, Slider)} | {
+                     k: v for k, v in given.items() if not isinstance(self.sliders[k], Slider)}
         return {**self.defaults(), **given}
 
     def frames(self):
