@@ -64,3 +64,22 @@ class _Diagonal:
     def at(self, f):
         S = self.cs.at(f)
         return np.einsum("fii,ij->fij", S, np.eye(S.shape[1]))
+
+
+def test_kept_frf_values_equal_a_fresh_evaluation_per_model():
+    """harmonic keeps G per (grid, model, DOFs, outputs): the kept values are those of a new
+    FrequencyResponse, and another model on the same grid gets its own."""
+    import numpy as np
+
+    from ridelib import driveline, vehicle
+    from ridelib.lumped import harmonic
+    from ridelib.lumped.frequency_response import FrequencyResponse
+
+    f = np.linspace(1.0, 150.0, 333)
+    dofs = ("J2", "J3", "J4", "J5")
+    for model in (driveline.default_model(), vehicle.default_model()):
+        out = (model.state("J2", "velocity"),)
+        fresh = FrequencyResponse(model, list(dofs), list(out),
+                                  allow_rigid_body=model.rigid_body_poles() > 0)(f)
+        np.testing.assert_array_equal(harmonic._frf(model, dofs, out, f), fresh)
+        np.testing.assert_array_equal(harmonic._frf(model, dofs, out, f.copy()), fresh)

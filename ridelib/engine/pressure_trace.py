@@ -77,6 +77,8 @@ class PressureTrace:
         t_s = np.asarray(t_s, float)
         n_cyl = self.n_cylinders
         if self.pressure_pa.shape[0] == n_cyl:
+            if t_s.shape == self.time_s.shape and np.array_equal(t_s, self.time_s):
+                return self.pressure_pa.copy()   # at the record's own samples (the sliders)
             return np.stack([np.interp(t_s, self.time_s, p) for p in self.pressure_pa])
         t_cycle_s = units.cycle_s(self.rpm)
         shift_s = self.geometry.phase_deg() / units.rpm_to_deg_s(self.rpm)

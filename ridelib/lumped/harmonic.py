@@ -12,17 +12,31 @@ lightly damped mode is much narrower than any record's bins).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
-from .. import _checks
+from .. import _checks, _memo
 from .frequency_response import FrequencyResponse
 
 
-def _frf(model, dofs, outputs) -> FrequencyResponse:
+@functools.lru_cache(maxsize=16)
+def _evaluator(model, dofs: tuple, outputs: tuple) -> FrequencyResponse:
     # A free rigid body (the vehicle) has G infinite at 0 Hz only; lines and spectra are at f > 0.
     return FrequencyResponse(model, list(dofs), list(outputs),
                              allow_rigid_body=model.rigid_body_poles() > 0)
+
+
+@_memo.on_grid(maxsize=8)
+def _frf_on_grid(f, model, dofs: tuple, outputs: tuple) -> np.ndarray:
+    return _evaluator(model, dofs, outputs)(f)
+
+
+def _frf(model, dofs, outputs, f) -> np.ndarray:
+    """``G`` (N, p, m) at ``f``: the evaluator built once per (model, dofs, outputs), and
+    the values kept per grid -- an engine-speed slider asks for the random part's PSD on
+    the same quadrature grid at every speed (only the load's spectrum changes)."""
+    return _frf_on_grid(f, model, tuple(dofs), tuple(outputs))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,7 +81,7 @@ def line_response(model, dofs, freq_hz, coefficients, outputs, *, label: str = "
         raise ValueError(f"coefficients must have shape ({len(dofs)}, {f.size}) (DOFs x lines), "
                          f"got {U.shape}")
     _checks.finite("coefficients", np.abs(U))
-    G = _frf(model, dofs, outputs)(f)                     # (K, p, m)
+    G = _frf(model, dofs, outputs, f)                     # (K, p, m)
     return LineResponse(label, f, np.einsum("kpm,mk->pk", G, U), tuple(outputs))
 
 
@@ -90,6 +104,6 @@ class RandomResponse:
         """``diag(G S_uu G^H)`` at ``freq_hz`` (> 0): (outputs, N), state units^2 / Hz."""
         f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
         _checks.positive("freq_hz", f)
-        G = _frf(self.model, self.dofs, self.outputs)(f)    # (N, p, m)
+        G = _frf(self.model, self.dofs, self.outputs, f)    # (N, p, m)
         S = np.asarray(self.spectrum.at(f))                  # (N, m, m)
         return np.real(np.einsum("fpi,fij,fpj->pf", G, S, np.conj(G)))

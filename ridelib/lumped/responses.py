@@ -21,7 +21,7 @@ import functools
 
 import numpy as np
 
-from .. import _checks, spectra
+from .. import _checks, _memo, spectra
 from . import outputs as _outputs
 from .loading import Loading
 from .model import LumpedModel
@@ -110,9 +110,15 @@ def forced_response(model: LumpedModel, loading: Loading, outputs, *, window: st
     freq, U, enbw = spectra.windowed_fft(loading.values, loading.fs_hz, window)
     keep = (freq >= fmin_hz) & (freq <= fmax_hz)
     freq, U = freq[keep], U[:, keep]
-    G = _cached_frf(model, loading.dofs, outputs, fmin_hz > 0)(freq)      # (N, p, m)
+    G = _frf_on_bins(freq, model, tuple(loading.dofs), outputs, fmin_hz > 0)  # (N, p, m)
     Z = np.einsum("fpi,if->pf", G, U)
     return ForcedResponse(loading.label, freq, Z, enbw, outputs)
+
+
+@_memo.on_grid(maxsize=8)
+def _frf_on_bins(freq, model, inputs, outputs, allow_rigid_body):
+    # every engine speed's record has the same bins: G there is kept, not evaluated again
+    return _cached_frf(model, inputs, outputs, allow_rigid_body)(freq)
 
 
 @functools.lru_cache(maxsize=16)
