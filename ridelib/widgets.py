@@ -56,6 +56,12 @@ FILL_IDLE_S = 0.08
 #: drawn at once, they ran into the moved slider's next key press and competed with the page
 #: for the 2 cores (the seat figure, 3 sliders: keys median 121-127 -> 62-75 ms).
 OTHERS_IDLE_S = 0.6
+#: ... except after a drag (at least DRAG_MOVES value changes less than DRAG_GAP_S apart):
+#: its release is followed by a hand's way to another control, not by the next key press of
+#: the same slider, and the first key on the next slider came 0.6-0.7 s after a drag, into
+#: the other sliders' drawing (first keys 150-250 ms in the browser).
+DRAG_MOVES = 3
+DRAG_GAP_S = 0.2
 #: Positions computed ahead per rest: up to this many steps onwards of the slider moved last
 #: (either side when the box is shown). A key press moves one step (and going back shows a
 #: kept frame, see LiveFigure); a further reach keeps a core busy after every move (the
@@ -428,7 +434,8 @@ def show(name: str, *, route: str | None = None, **initial):
         do, values = next(box._fill, (None, {}))
         if do is None:
             if values is None:  # the other sliders' part: once the sliders rested long
-                wait = box._last + OTHERS_IDLE_S - time.perf_counter()
+                rest = FILL_IDLE_S if box._burst >= DRAG_MOVES else OTHERS_IDLE_S
+                wait = box._last + rest - time.perf_counter()
                 _loop().call_later(max(wait, 0.002), fill, run)
             return
         do(**values)
@@ -477,6 +484,7 @@ def show(name: str, *, route: str | None = None, **initial):
         loop.call_soon(run)
 
     box._pending = box._queued = box._status_due = False
+    box._burst, box._changed_at = 0, -1.0   # value changes in a row (a drag), the last one
     box._last = time.perf_counter()
     box._fill, box._fill_run, box._moved, box._step = iter(()), 0, None, 0
     report(live.status, time.perf_counter() - t0)
@@ -495,6 +503,9 @@ def show(name: str, *, route: str | None = None, **initial):
                 later()
                 return
             s = spec.sliders[key]
+            now = time.perf_counter()
+            box._burst = box._burst + 1 if now - box._changed_at < DRAG_GAP_S else 1
+            box._changed_at = now
             box._moved = key
             box._step = np.sign(_index(s, change["new"]) - _index(s, change["old"]))
             soon()

@@ -7,6 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import base64  # noqa: E402
+import time  # noqa: E402
 
 import pytest  # noqa: E402
 
@@ -325,6 +326,34 @@ def test_a_resting_slider_has_its_next_positions_drawn_ahead():
         box.sliders["road"].value = "very poor"  # two steps: neither computed nor drawn
         await asyncio.sleep(0)
         assert box.live.frames_reused == reused + 2
+
+    asyncio.run(scenario())
+
+
+def test_after_a_drag_the_other_sliders_are_drawn_ahead_without_the_long_rest():
+    """A drag (value changes in quick succession) ends with the hand on its way to another
+    control: the other sliders' steps are drawn right after the moved slider's, not after
+    OTHERS_IDLE_S; after single key presses they still wait (previous test)."""
+    import asyncio
+
+    from ridelib import figures
+
+    spec = figures.get("fig7b")
+
+    async def scenario():
+        box = widgets.show("fig7b", route="image")
+        await asyncio.sleep(widgets.FILL_IDLE_S + 3.0)
+        live, w = box.live, box.sliders["speed_kmh"]
+        drawn = []
+        prerender = live.prerender
+        live.prerender = lambda **v: (drawn.append((time.perf_counter(), v)), prerender(**v))[1]
+        for _ in range(widgets.DRAG_MOVES + 1):           # a drag: changes 50 ms apart
+            w.value += spec.sliders["speed_kmh"].step
+            await asyncio.sleep(0.05)
+        speed, released = w.value, time.perf_counter()
+        await asyncio.sleep(widgets.OTHERS_IDLE_S + 2.0)
+        others = [t for t, v in drawn if v["speed_kmh"] == speed and t > released]
+        assert others and others[0] - released < widgets.OTHERS_IDLE_S, (others, released)
 
     asyncio.run(scenario())
 
