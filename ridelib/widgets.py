@@ -40,8 +40,11 @@ READOUT_WIDTH = "10em"
 _CSS = (f"<style>.rl-sliders .widget-readout {{min-width: {READOUT_WIDTH}; max-width: "
         f"{READOUT_WIDTH}; text-align: left; overflow: hidden;}}</style>")
 #: A linked figure follows its moved slider once that slider has been still this long (s):
-#: while a slider is dragged only its own figure is updated, the kernel's time goes to it.
-LINK_DELAY_S = 0.4
+#: while a slider is dragged or stepped by keys only its own figure is updated, the kernel's
+#: and the page's time go to it. At 0.4 s the linked figures' pictures (each one to send and
+#: decode in the page: the run-up's 1250 x 460 px) landed just before the next key press of
+#: keys half a second apart (the Campbell diagram's keys: median 108 ms instead of 87-94).
+LINK_DELAY_S = 1.0
 
 #: After a move (and when the box is shown), once the sliders have rested this long (s), the
 #: positions around the current one are prepared, nearest first: one step either side of
