@@ -340,7 +340,8 @@ def bench_notebook(page, lab, nb_path: Path, args) -> dict:
             keys, kernel = key_moves(page, idx, handle, args.moves, _index(sl, lo, now),
                                      _index(sl, lo, hi))
             dr = drag(page, idx, handle, track, args.drag_seconds)
-            row = {"figure": name, "slider": label, "keys_ms": keys, "kernel_ms": kernel,
+            row = {"figure": name, "slider": label, "choice": _is_choice(name, label),
+                   "keys_ms": keys, "kernel_ms": kernel,
                    "median_ms": statistics.median(keys), "max_ms": max(keys), **dr}
             print(f"  {name:12s} {label[:28]:28s} keys median {row['median_ms']:.0f} max "
                   f"{row['max_ms']:.0f} ms (kernel {statistics.median(kernel):.0f}); drag {dr['updates_per_s']:.1f} updates/s, trails "
@@ -411,11 +412,24 @@ def run(args) -> tuple[str, list]:
     return report(results, stamp, args, time.monotonic() - started, blocked), results
 
 
+def _is_choice(name, label) -> bool:
+    """Whether the slider labelled ``label`` of figure ``name`` is a choice of options."""
+    sys.path.insert(0, str(c.ROOT))
+    from ridelib import figures
+    from ridelib.figures import Choice
+
+    return any(isinstance(s, Choice) and s.label == label
+               for s in figures.get(name).sliders.values())
+
+
 def _ok(row):
-    """The targets; a slider whose drag cannot change its value 10 times a second (a choice
-    of a few options) must update on (nearly) every change instead."""
+    """The targets; a choice of a few options, whose drag cannot change its value 10 times
+    a second, must update on (nearly) every change instead. A numeric slider must reach 10
+    updates a second, whatever its value changes (the page sends the next value when the
+    kernel is free, so a slow kernel also slows the changes)."""
     drag_ok = (row["updates_per_s"] >= DRAG_MIN_UPS
-               or row["updates_per_s"] >= 0.8 * row.get("values_per_s", 0) > 0)
+               or (row.get("choice", False)
+                   and row["updates_per_s"] >= 0.8 * row.get("values_per_s", 0) > 0))
     return row["median_ms"] <= KEY_MEDIAN_MS and row["max_ms"] <= KEY_MAX_MS and drag_ok
 
 
@@ -451,7 +465,8 @@ def report(results, stamp, args, seconds, blocked) -> str:
         f"figure is quiet) and a {args.drag_seconds:g} s mouse drag back and forth (a move "
         "every 25 ms): figure updates per second during the drag (and the slider's value "
         "changes per second: a choice of five options changes less often than 10 times a "
-        "second, its target is then an update for (nearly) every change), and how long the "
+        "second, its target is then an update for at least 80 % of the changes; a numeric "
+        "slider's is 10 updates/s), and how long the "
         "last update trails the release. Load = /proc/loadavg (1, 5, 15 min) before / after the "
         f"notebook. Targets: median <= {KEY_MEDIAN_MS:g} ms, max <= {KEY_MAX_MS:g} ms, "
         f">= {DRAG_MIN_UPS:g} updates/s. Whole run: {seconds:.0f} s.", "",
