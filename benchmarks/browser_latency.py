@@ -280,7 +280,15 @@ def key_moves(page, cell, handle, n_moves, pos, top) -> tuple[list[float], list[
     return out, kernel
 
 
-def drag(page, cell, handle, track, seconds) -> dict:
+def possible_changes(path, left, width, top) -> int:
+    """How often the value of a slider with positions ``0..top`` changes along a drag
+    ``path`` (x in px) over a track at ``left`` of ``width`` px: the most updates the drag
+    can ask for, whatever the kernel."""
+    idx = [min(top, max(0, round((x - left) / width * top))) for x in path]
+    return sum(a != b for a, b in zip(idx, idx[1:], strict=False))
+
+
+def drag(page, cell, handle, track, seconds, top) -> dict:
     wait_quiet(page, cell)
     hb, tb = handle.bounding_box(), track.bounding_box()
     y = hb["y"] + hb["height"] / 2
@@ -309,7 +317,9 @@ def drag(page, cell, handle, track, seconds) -> dict:
     changes = page.evaluate("([c, a, b]) => window.__rl.values.filter(v => v.cell === c && v.t > a"
                             " && v.t <= b).length", [cell, t_down, t_up])
     seconds = (t_up - t_down) / 1e3
+    possible = possible_changes([x0, *path], tb["x"], tb["width"], top)
     return {"updates_per_s": len(during) / seconds, "values_per_s": changes / seconds,
+            "possible_per_s": possible / seconds,
             "trail_ms": max(0.0, last - t_up), "moves": k}
 
 
@@ -339,9 +349,8 @@ def bench_notebook(page, lab, nb_path: Path, args) -> dict:
             lo, now, hi = (float(handle.get_attribute(f"aria-value{k}")) for k in ("min", "now", "max"))
             keys, kernel = key_moves(page, idx, handle, args.moves, _index(sl, lo, now),
                                      _index(sl, lo, hi))
-            dr = drag(page, idx, handle, track, args.drag_seconds)
-            row = {"figure": name, "slider": label, "choice": _is_choice(name, label),
-                   "keys_ms": keys, "kernel_ms": kernel,
+            dr = drag(page, idx, handle, track, args.drag_seconds, _index(sl, lo, hi))
+            row = {"figure": name, "slider": label, "keys_ms": keys, "kernel_ms": kernel,
                    "median_ms": statistics.median(keys), "max_ms": max(keys), **dr}
             print(f"  {name:12s} {label[:28]:28s} keys median {row['median_ms']:.0f} max "
                   f"{row['max_ms']:.0f} ms (kernel {statistics.median(kernel):.0f}); drag {dr['updates_per_s']:.1f} updates/s, trails "
@@ -412,24 +421,15 @@ def run(args) -> tuple[str, list]:
     return report(results, stamp, args, time.monotonic() - started, blocked), results
 
 
-def _is_choice(name, label) -> bool:
-    """Whether the slider labelled ``label`` of figure ``name`` is a choice of options."""
-    sys.path.insert(0, str(c.ROOT))
-    from ridelib import figures
-    from ridelib.figures import Choice
-
-    return any(isinstance(s, Choice) and s.label == label
-               for s in figures.get(name).sliders.values())
-
-
 def _ok(row):
-    """The targets; a choice of a few options, whose drag cannot change its value 10 times
-    a second, must update on (nearly) every change instead. A numeric slider must reach 10
-    updates a second, whatever its value changes (the page sends the next value when the
-    kernel is free, so a slow kernel also slows the changes)."""
+    """The targets. A slider whose drag cannot change its value 10 times a second (a choice
+    of five options, a speed of six positions: :func:`possible_changes` along the drag's
+    path) must update on at least 80 % of its changes instead; every other slider must
+    reach 10 updates a second, whatever its value changes (the page sends the next value
+    when the kernel is free, so a slow kernel slows the changes too)."""
+    coarse = row.get("possible_per_s", float("inf")) < DRAG_MIN_UPS
     drag_ok = (row["updates_per_s"] >= DRAG_MIN_UPS
-               or (row.get("choice", False)
-                   and row["updates_per_s"] >= 0.8 * row.get("values_per_s", 0) > 0))
+               or (coarse and row["updates_per_s"] >= 0.8 * row.get("values_per_s", 0) > 0))
     return row["median_ms"] <= KEY_MEDIAN_MS and row["max_ms"] <= KEY_MAX_MS and drag_ok
 
 
@@ -444,7 +444,7 @@ def report(results, stamp, args, seconds, blocked) -> str:
                          " ".join(f"{v:.0f} ({k:.0f})" for v, k in zip(s["keys_ms"], s["kernel_ms"], strict=True)),
                          f"{statistics.median(s['kernel_ms']):.0f}",
                          f"{s['updates_per_s']:.1f}", f"{s.get('values_per_s', 0):.1f}",
-                         f"{s['trail_ms']:.0f}",
+                         f"{s.get('possible_per_s', float('nan')):.1f}", f"{s['trail_ms']:.0f}",
                          "yes" if _ok(s) else "**no**", f"{r['load_before']} / {r['load_after']}"])
             if not _ok(s):
                 misses.append(f"{s['figure']} {s['slider']}")
@@ -464,14 +464,15 @@ def report(results, stamp, args, seconds, blocked) -> str:
         "after the changed figure was drawn into the page; the next key waits until the "
         f"figure is quiet) and a {args.drag_seconds:g} s mouse drag back and forth (a move "
         "every 25 ms): figure updates per second during the drag (and the slider's value "
-        "changes per second: a choice of five options changes less often than 10 times a "
-        "second, its target is then an update for at least 80 % of the changes; a numeric "
-        "slider's is 10 updates/s), and how long the "
+        "changes per second, and how often the drag's path could change it at most: a "
+        "slider that cannot change 10 times a second -- a choice of five options, a speed "
+        "of six positions -- has the target of an update for at least 80 % of its changes, "
+        "every other slider 10 updates/s), and how long the "
         "last update trails the release. Load = /proc/loadavg (1, 5, 15 min) before / after the "
         f"notebook. Targets: median <= {KEY_MEDIAN_MS:g} ms, max <= {KEY_MAX_MS:g} ms, "
         f">= {DRAG_MIN_UPS:g} updates/s. Whole run: {seconds:.0f} s.", "",
         c.md_table(["figure", "notebook", "slider", "keys median ms", "keys max ms",
-                    "each key (ms), in the kernel (ms)", "of which in the kernel (median ms)", "drag updates/s", "drag value changes/s", "drag trails (ms)", "targets met",
+                    "each key (ms), in the kernel (ms)", "of which in the kernel (median ms)", "drag updates/s", "drag value changes/s", "the drag's path could change it (/s)", "drag trails (ms)", "targets met",
                     "load before / after"], rows), "",
         "**Missed targets:** " + ("; ".join(misses) if misses else "none") + ".",
     ]
