@@ -15,7 +15,7 @@ notebooks in a temporary folder, its own settings folders); Debian's Chromium
    figure was drawn into the page (the canvas' ``drawImage`` of ipympl, or an ``img``
    whose new ``src`` is decoded); the next key waits until the figure is quiet;
 4. every slider is dragged with the mouse back and forth over its track for
-   ``--drag-seconds`` (a move every 25 ms): figure updates per second during the drag,
+   ``--drag-seconds`` (a move every 25 ms, on a clock): figure updates per second during the drag,
    and how long the last update trails the mouse release.
 
 Also recorded: ``/proc/loadavg`` before and after each notebook (the machine is shared).
@@ -304,10 +304,15 @@ def drag(page, cell, handle, track, seconds, top) -> dict:
         phase = (i / steps * 2) % 1.0
         frac = 2 * phase if phase < 0.5 else 2 - 2 * phase
         path.append(lo + frac * (hi - lo))
+    clock = time.monotonic()
     for x in path:
         page.mouse.move(x, y)
-        page.wait_for_timeout(25)
         k += 1
+        # on a 25 ms clock: a fixed 25 ms wait after each move (a move itself takes 15-30 ms
+        # through playwright) made the "2 s" drag last about 4 s, at half the speed
+        ahead = clock + k * 0.025 - time.monotonic()
+        if ahead > 0:
+            page.wait_for_timeout(ahead * 1e3)
     t_up = _now(page)
     page.mouse.up()
     wait_quiet(page, cell, quiet_ms=600, limit_ms=15000)
@@ -319,7 +324,7 @@ def drag(page, cell, handle, track, seconds, top) -> dict:
     seconds = (t_up - t_down) / 1e3
     possible = possible_changes([x0, *path], tb["x"], tb["width"], top)
     return {"updates_per_s": len(during) / seconds, "values_per_s": changes / seconds,
-            "possible_per_s": possible / seconds,
+            "possible_per_s": possible / seconds, "drag_s": seconds,
             "trail_ms": max(0.0, last - t_up), "moves": k}
 
 
@@ -421,6 +426,11 @@ def run(args) -> tuple[str, list]:
     return report(results, stamp, args, time.monotonic() - started, blocked), results
 
 
+def _drag_range(results) -> str:
+    spans = [s["drag_s"] for r in results for s in r.get("sliders", []) if "drag_s" in s]
+    return f"{min(spans):.2f}-{max(spans):.2f}" if spans else "-"
+
+
 def _ok(row):
     """The targets. A slider whose drag cannot change its value 10 times a second (a choice
     of five options, a speed of six positions: :func:`possible_changes` along the drag's
@@ -470,7 +480,8 @@ def report(results, stamp, args, seconds, blocked) -> str:
         "every other slider 10 updates/s), and how long the "
         "last update trails the release. Load = /proc/loadavg (1, 5, 15 min) before / after the "
         f"notebook. Targets: median <= {KEY_MEDIAN_MS:g} ms, max <= {KEY_MAX_MS:g} ms, "
-        f">= {DRAG_MIN_UPS:g} updates/s. Whole run: {seconds:.0f} s.", "",
+        f">= {DRAG_MIN_UPS:g} updates/s. The drags lasted {_drag_range(results)} s. "
+        f"Whole run: {seconds:.0f} s.", "",
         c.md_table(["figure", "notebook", "slider", "keys median ms", "keys max ms",
                     "each key (ms), in the kernel (ms)", "of which in the kernel (median ms)", "drag updates/s", "drag value changes/s", "the drag's path could change it (/s)", "drag trails (ms)", "targets met",
                     "load before / after"], rows), "",
