@@ -149,9 +149,8 @@ class Figure:
         if unknown:
             raise ValueError(f"figure {self.name!r} has no slider {sorted(unknown)}; "
                              f"sliders: {list(self.sliders)}")
-        given = {k: s.snap(given[k]) for k, s in self.sliders.items()
-                 if k in given and isinstance(s, Slider)} | {
-                     k: v for k, v in given.items() if not isinstance(self.sliders[k], Slider)}
+        given = {k: self.sliders[k].snap(v) if isinstance(self.sliders[k], Slider) else v
+                 for k, v in given.items()}
         return {**self.defaults(), **given}
 
     def frames(self):
