@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import weakref
 
 import numpy as np
 import scipy.linalg as sla
 
-from .. import _checks
+from .. import _checks, _memo
 from . import outputs as _outputs
 
 
@@ -256,6 +257,24 @@ class FrequencyResponse:
             for k, d in self._feed or ():
                 # Feedthrough (mesh forces, loaded massless nodes): (D_0 + s D_1 + s^2 D_2) u.
                 flat[sl] += (iw[:, None] ** k) * d[None, :]
+
+
+@functools.lru_cache(maxsize=16)
+def _evaluator(model, inputs: tuple, outputs: tuple, allow_rigid_body) -> FrequencyResponse:
+    if allow_rigid_body is None:  # from the model: a free rigid body is evaluated at f > 0
+        allow_rigid_body = model.rigid_body_poles() > 0
+    return FrequencyResponse(model, list(inputs), list(outputs),
+                             allow_rigid_body=allow_rigid_body)
+
+
+@_memo.on_grid(maxsize=16)
+def kept_frf(freq_hz, model, inputs: tuple, outputs: tuple, allow_rigid_body=None) -> np.ndarray:
+    """``G`` (N, p, m) of ``model`` at ``freq_hz``, kept per grid: the evaluator is built once
+    per (model, inputs, outputs), the values once per grid. A slider asks for the same grid
+    at every position (an engine speed: the random part's quadrature grid and the record's
+    FFT bins; only the load changes). ``allow_rigid_body=None`` takes it from the model.
+    Read-only (shared)."""
+    return _evaluator(model, inputs, outputs, allow_rigid_body)(freq_hz)
 
 
 _BLAS = {}

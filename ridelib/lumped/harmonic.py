@@ -12,31 +12,17 @@ lightly damped mode is much narrower than any record's bins).
 from __future__ import annotations
 
 import dataclasses
-import functools
 
 import numpy as np
 
-from .. import _checks, _memo
-from .frequency_response import FrequencyResponse
-
-
-@functools.lru_cache(maxsize=16)
-def _evaluator(model, dofs: tuple, outputs: tuple) -> FrequencyResponse:
-    # A free rigid body (the vehicle) has G infinite at 0 Hz only; lines and spectra are at f > 0.
-    return FrequencyResponse(model, list(dofs), list(outputs),
-                             allow_rigid_body=model.rigid_body_poles() > 0)
-
-
-@_memo.on_grid(maxsize=8)
-def _frf_on_grid(f, model, dofs: tuple, outputs: tuple) -> np.ndarray:
-    return _evaluator(model, dofs, outputs)(f)
+from .. import _checks
+from .frequency_response import kept_frf
 
 
 def _frf(model, dofs, outputs, f) -> np.ndarray:
-    """``G`` (N, p, m) at ``f``: the evaluator built once per (model, dofs, outputs), and
-    the values kept per grid -- an engine-speed slider asks for the random part's PSD on
-    the same quadrature grid at every speed (only the load's spectrum changes)."""
-    return _frf_on_grid(f, model, tuple(dofs), tuple(outputs))
+    # a free rigid body (the vehicle) has G infinite at 0 Hz only: lines and spectra are at
+    # f > 0, so the model says whether it may have one
+    return kept_frf(f, model, tuple(dofs), tuple(outputs), None)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -17,12 +17,12 @@ massless nodes every result is on the physical DOFs (``x = T q + D F``).
 from __future__ import annotations
 
 import dataclasses
-import functools
 
 import numpy as np
 
-from .. import _checks, _memo, spectra
+from .. import _checks, spectra
 from . import outputs as _outputs
+from .frequency_response import kept_frf
 from .loading import Loading
 from .model import LumpedModel
 
@@ -110,23 +110,9 @@ def forced_response(model: LumpedModel, loading: Loading, outputs, *, window: st
     freq, U, enbw = spectra.windowed_fft(loading.values, loading.fs_hz, window)
     keep = (freq >= fmin_hz) & (freq <= fmax_hz)
     freq, U = freq[keep], U[:, keep]
-    G = _frf_on_bins(freq, model, tuple(loading.dofs), outputs, fmin_hz > 0)  # (N, p, m)
+    G = kept_frf(freq, model, tuple(loading.dofs), outputs, fmin_hz > 0)  # (N, p, m)
     Z = np.einsum("fpi,if->pf", G, U)
     return ForcedResponse(loading.label, freq, Z, enbw, outputs)
-
-
-@_memo.on_grid(maxsize=8)
-def _frf_on_bins(freq, model, inputs, outputs, allow_rigid_body):
-    # every engine speed's record has the same bins: G there is kept, not evaluated again
-    return _cached_frf(model, inputs, outputs, allow_rigid_body)(freq)
-
-
-@functools.lru_cache(maxsize=16)
-def _cached_frf(model, inputs, outputs, allow_rigid_body):
-    # Slider moves repeat the same (model, inputs, outputs): the evaluator is built once.
-    if allow_rigid_body:
-        return model.frf_rigid(list(inputs), list(outputs))
-    return model.frf(list(inputs), list(outputs))
 
 
 def periodic_steady_state(model: LumpedModel, loading: Loading) -> np.ndarray:

@@ -88,9 +88,10 @@ def _render_function(fn: Function) -> str:
                 out |= memo[sym]
         return out
 
-    missing = [[a for a in fn.args if a not in inputs(e)] for e in reduced]
     if kind == "matrix":  # small parameter matrices: every entry through the shared zero
         missing = [list(fn.args)] * len(reduced)
+    else:
+        missing = [[a for a in fn.args if a not in inputs(e)] for e in reduced]
     if any(len(m) == len(fn.args) > 0 for m in missing):   # constants: one shared zero
         lines.append("    _z = 0.0 * (" + " + ".join(printer.doprint(a) for a in fn.args) + ")")
 
