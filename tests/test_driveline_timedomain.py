@@ -134,3 +134,94 @@ def test_free_response_is_the_matrix_exponential():
         np.testing.assert_allclose(y[:, k], sla.expm(A * tk) @ y0, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(lumped.free_response(m, t, y0, [m.state("c", "velocity")]),
                                y[[5]], rtol=1e-12, atol=1e-15)
+
+
+def _rk4_by_hand(A, B, u, dt, substeps):
+    """The classical Runge-Kutta written out on one state at a time: the textbook stages
+    (Butcher's tableau of RK4), the input linear between samples."""
+    h = dt / substeps
+    y = np.zeros(A.shape[0])
+    out = [y]
+    for k in range(u.shape[1] - 1):
+        def f(tau, yy, k=k):
+            a = tau / dt
+            return A @ yy + B @ ((1 - a) * u[:, k] + a * u[:, k + 1])
+        for j in range(substeps):
+            tau = j * h
+            k1 = f(tau, y)
+            k2 = f(tau + h / 2, y + h / 2 * k1)
+            k3 = f(tau + h / 2, y + h / 2 * k2)
+            k4 = f(tau + h, y + h * k3)
+            y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(y)
+    return np.array(out).T
+
+
+def test_rk4_recurrence_is_the_textbook_runge_kutta():
+    """simulate_rk4's matrices give the same numbers as the stages applied step by step."""
+    m = _toy()
+    fs = 500.0
+    rng = np.random.default_rng(7)
+    u = rng.normal(size=(2, 300))
+    ld = lumped.Loading(["a", "c"], fs, u, "noise")
+    A, B = m.state_space(["a", "c"])
+    for substeps in (1, 3):
+        y = lumped.simulate_rk4(m, ld, substeps=substeps)
+        ref = _rk4_by_hand(A, B, u, 1 / fs, substeps)
+        np.testing.assert_allclose(y, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_rk4_converges_at_fourth_order():
+    """Halving the Runge-Kutta step divides its error by 2^4: the differences between runs at
+    2, 4 and 8 steps per sample (Richardson) shrink 16-fold. (The exact solution of the
+    sampled input is not the reference here: both routes integrate the input linear between
+    samples, the exact one through the DFT's band-limited interpolant.)"""
+    m = _toy()
+    fs = 400.0
+    t = np.arange(800) / fs
+    ld = lumped.Loading(["a"], fs, np.sin(2 * np.pi * 5.0 * t)[None, :], "5 Hz")
+    y2, y4, y8 = (lumped.simulate_rk4(m, ld, substeps=n)[2] for n in (2, 4, 8))
+    ratio = np.abs(y2 - y4).max() / np.abs(y4 - y8).max()
+    assert 14 < ratio < 18, ratio
+
+
+def test_rk4_default_step_and_the_driveline_against_the_exact_solution(car, model, op):
+    """The default substeps keep |lambda| h <= 1 (three for the paper car's 4.1 kHz mode at
+    10 kHz); the run from rest equals the exact solution to 1e-4 of the wheel speed."""
+    rpm = op.engine_rpm(car)
+    exc = engine_spec.excitation(car.engine, rpm)
+    ld = dl.engine_loading(car, exc)
+    A, _ = model.state_space([model.dofs[0].name])
+    lam = np.abs(np.linalg.eigvals(A)).max()
+    n = lumped.rk4_substeps(model, ld.fs_hz)
+    assert lam / (n * ld.fs_hz) <= 1.0 < lam / ((n - 1) * ld.fs_hz) if n > 1 else True
+    y = lumped.simulate_rk4(model, ld)
+    y_ss = lumped.periodic_steady_state(model, ld)
+    exact = y_ss + lumped.free_response(model, ld.time_s, -y_ss[:, 0])
+    w = model.state(dl.wheel(model), "velocity")
+    assert np.abs(y[w] - exact[w]).max() < 1e-4 * np.abs(exact[w]).max()
+
+
+def test_rk4_on_a_model_with_meshes_and_massless_nodes_is_the_adaptive_run():
+    """simulate_rk4 maps back to the physical DOFs as simulate does (the mesh holds)."""
+    from test_lumped_elements import _geared
+
+    m = _geared()
+    fs = 20000.0
+    t = np.arange(3000) / fs
+    ld = lumped.Loading(["m"], fs, np.sin(2 * np.pi * 150 * t)[None, :])
+    y4 = lumped.simulate_rk4(m, ld)
+    y8 = lumped.simulate(m, ld, rtol=1e-10, atol=1e-14)
+    assert y4.shape == y8.shape == (2 * m.n_dof, t.size)
+    np.testing.assert_allclose(y4[m.index["g2"]], -y4[m.index["g1"]] / 1.7, atol=1e-14)
+    np.testing.assert_allclose(y4, y8, atol=1e-4 * np.abs(y8).max())  # RK4 at |lambda| h <= 1
+
+
+def test_rk4_bad_arguments():
+    A, B = np.eye(2), np.ones((2, 1))
+    with pytest.raises(ValueError, match="substeps"):
+        lumped.rk4_recurrence(A, B, 1e-3, 0)
+    with pytest.raises(ValueError, match="dt"):
+        lumped.rk4_recurrence(A, B, -1.0)
+    with pytest.raises(ValueError, match="max_lambda_h"):
+        lumped.rk4_substeps(_toy(), 1000.0, max_lambda_h=5.0)

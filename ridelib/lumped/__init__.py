@@ -17,7 +17,7 @@ The toolkit of the workbook (it knows nothing of engines, drivelines or vehicles
 :mod:`.loading`             :class:`Loading`: sampled forces on named DOFs
 :mod:`.responses`           :func:`forced_response` (Eq. (7)), :class:`ForcedResponse`,
                             :func:`periodic_steady_state`, :func:`simulate`,
-                            :func:`free_response`
+                            :func:`simulate_rk4` (fixed-step RK4), :func:`free_response`
 :mod:`.harmonic`            :func:`line_response` (harmonic balance, exact periodic steady
                             state), :class:`RandomResponse` (``G S_uu G^H``)
 :mod:`.energy`              :func:`rigid_motion`, :func:`mode_energy`, :class:`ModeEnergy`
@@ -45,7 +45,10 @@ from .responses import (
     forced_response,
     free_response,
     periodic_steady_state,
+    rk4_recurrence,
+    rk4_substeps,
     simulate,
+    simulate_rk4,
 )
 
 __all__ = [
@@ -56,7 +59,7 @@ __all__ = [
     "EigenSolution", "LumpedModel", "Modes",
     "FrequencyResponse", "direct_response",
     "Loading", "ForcedResponse", "forced_response", "free_response", "periodic_steady_state",
-    "simulate",
+    "simulate", "simulate_rk4", "rk4_recurrence", "rk4_substeps",
     "LineResponse", "RandomResponse", "line_response",
     "ModeEnergy", "mode_energy", "rigid_motion",
     "reference_response", "relative_error",

@@ -6,6 +6,8 @@
   (Eq. (7) with the rectangular-window DFT and its inverse);
 * :func:`simulate` -- Eq. (5) integrated by Runge-Kutta (scipy ``solve_ivp``), the paper's
   time-domain route;
+* :func:`simulate_rk4` -- Eq. (5) by the classical fixed-step Runge-Kutta (Simulink's
+  ``ode4``) at the loading's sample time, as the linear recurrence it is;
 * :func:`free_response` -- ``exp(A t) y0`` from the model's eigen-solution (Eq. (5), u = 0).
 
 States are 0-based indices into ``y = [x, xdot]``; ``model.state(name, kind)`` names them.
@@ -204,17 +206,8 @@ def simulate(model: LumpedModel, loading: Loading, y0=None, *, rtol: float = 1e-
     """
     from scipy.integrate import solve_ivp
 
-    loading = _require_loading(loading)
-    t = loading.time_s
-    u = loading.values
-    A, B = model.state_space(list(loading.dofs))
-    n = model.n_dof
-    y0 = np.zeros(2 * n) if y0 is None else np.asarray(y0, dtype=float)
-    if y0.shape != (2 * n,):
-        raise ValueError(f"y0 must have shape ({2 * n},), got {y0.shape}")
-    red = model.reduction
-    if not red.identity:
-        y0 = _to_internal(red, y0)
+    loading, A, B, y0 = _integration_inputs(model, loading, y0)
+    t, u = loading.time_s, loading.values
     dt = t[1] - t[0]
     Bu = B @ u
 
@@ -227,12 +220,116 @@ def simulate(model: LumpedModel, loading: Loading, y0=None, *, rtol: float = 1e-
                     max_step=dt)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
+    return _physical_history(model, loading, sol.y)
+
+
+#: :func:`simulate_rk4`'s default largest ``|lambda| h`` (step ``h``, eigenvalues ``lambda``
+#: of Eq. (5)): the classical Runge-Kutta is stable up to 2.83 on the imaginary axis; at 1 its
+#: amplitude error per step is below 0.3 % for the stiffest mode and far below for the modes
+#: that carry the response.
+RK4_MAX_LAMBDA_H = 1.0
+
+
+def rk4_substeps(model: LumpedModel, fs_hz: float, max_lambda_h: float = RK4_MAX_LAMBDA_H) -> int:
+    """Runge-Kutta steps per sample interval ``1 / fs_hz`` for ``|lambda| h <= max_lambda_h``
+    over every eigenvalue of ``model`` (:func:`simulate_rk4`)."""
+    _checks.positive("fs_hz", fs_hz)
+    _checks.in_range("max_lambda_h", max_lambda_h, 1e-3, 2.5)
+    A, _ = model.state_space([model.dofs[0].name])
+    lam = float(np.max(np.abs(np.linalg.eigvals(A)))) if A.size else 0.0
+    return max(1, int(np.ceil(lam / fs_hz / max_lambda_h)))
+
+
+def rk4_recurrence(A, B, dt: float, substeps: int = 1):
+    """The classical Runge-Kutta over one sample interval as ``(P, Q0, Q1)``.
+
+    For ``dy/dt = A y + B u(t)`` with ``u`` linear between samples ``u_k``, ``u_{k+1}``,
+    ``substeps`` RK4 steps of ``h = dt / substeps`` (stages at ``t``, ``t + h/2``, ``t + h``)
+    are linear in ``(y_k, u_k, u_{k+1})``: ``y_{k+1} = P y_k + Q0 u_k + Q1 u_{k+1}`` exactly
+    (the same arithmetic in exact numbers; round-off differs). The stages are applied here to
+    the matrices instead of to one state, once.
+    """
+    A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
+    n, p = B.shape
+    _checks.positive("dt", dt)
+    substeps = int(substeps)
+    if substeps < 1:
+        raise ValueError(f"substeps must be a whole number >= 1, got {substeps}")
+    h = dt / substeps
+    # Y maps [y_k, u_k, u_{k+1}] to the state; forcing(tau) maps it to B u(t_k + tau)
+    Y = np.zeros((n, n + 2 * p))
+    Y[:, :n] = np.eye(n)
+
+    def forcing(tau):
+        F = np.zeros((n, n + 2 * p))
+        F[:, n:n + p] = (1.0 - tau / dt) * B
+        F[:, n + p:] = (tau / dt) * B
+        return F
+
+    for j in range(substeps):
+        tau = j * h
+        k1 = A @ Y + forcing(tau)
+        k2 = A @ (Y + 0.5 * h * k1) + forcing(tau + 0.5 * h)
+        k3 = A @ (Y + 0.5 * h * k2) + forcing(tau + 0.5 * h)
+        k4 = A @ (Y + h * k3) + forcing(tau + h)
+        Y = Y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return Y[:, :n], Y[:, n:n + p], Y[:, n + p:]
+
+
+def simulate_rk4(model: LumpedModel, loading: Loading, y0=None, *,
+                 substeps: int | None = None) -> np.ndarray:
+    """Integrate Eq. (5) by the classical fixed-step Runge-Kutta (Simulink's ``ode4``).
+
+    The time-domain route of a Simulink model run at a fixed step: ``substeps`` RK4 steps per
+    sample interval of ``loading`` (default :func:`rk4_substeps`: ``|lambda| h <= 1`` for the
+    stiffest mode), the forces linearly interpolated between samples as in :func:`simulate`.
+    A linear model makes the integrator a linear recurrence (:func:`rk4_recurrence`), so a
+    sample costs one matrix-vector product whatever the number of steps: about 0.3 s for the
+    60 000 samples of a 6 s run of the 14-DOF driveline, where adaptive DOP853
+    (:func:`simulate`), held to ~20 us steps by the crankshaft's 4 kHz modes, takes ~20 s.
+
+    Parameters and the returned history are those of :func:`simulate`.
+    """
+    loading, A, B, y0 = _integration_inputs(model, loading, y0)
+    u = loading.values
+    dt = 1.0 / loading.fs_hz
+    if substeps is None:
+        substeps = rk4_substeps(model, loading.fs_hz)
+    P, Q0, Q1 = rk4_recurrence(A, B, dt, substeps)
+    drive = Q0 @ u[:, :-1] + Q1 @ u[:, 1:]          # (n, N-1), every interval at once
+    y = np.empty((y0.size, u.shape[1]))
+    y[:, 0] = y0
+    state = y0.copy()
+    for k in range(u.shape[1] - 1):                  # the recurrence itself is sequential
+        state = P @ state + drive[:, k]
+        y[:, k + 1] = state
+    return _physical_history(model, loading, y)
+
+
+def _integration_inputs(model: LumpedModel, loading, y0):
+    """The loading checked, the internal ``A, B`` and the initial internal state (rest by
+    default; a physical ``y0`` projected for a model with meshes or massless nodes)."""
+    loading = _require_loading(loading)
+    A, B = model.state_space(list(loading.dofs))
+    n = model.n_dof
+    y0 = np.zeros(2 * n) if y0 is None else np.asarray(y0, dtype=float)
+    if y0.shape != (2 * n,):
+        raise ValueError(f"y0 must have shape ({2 * n},), got {y0.shape}")
+    red = model.reduction
+    if not red.identity:
+        y0 = _to_internal(red, y0)
+    return loading, A, B, y0
+
+
+def _physical_history(model: LumpedModel, loading: Loading, y) -> np.ndarray:
+    """An internal state history (``[q, qdot]``) on the physical DOFs: ``x = T q + D F``."""
+    red = model.reduction
     if red.identity:
-        return sol.y
-    F = model.input_matrix(list(loading.dofs)) @ u
+        return y
+    F = model.input_matrix(list(loading.dofs)) @ loading.values
     nq = red.M.shape[0]
-    x = red.T @ sol.y[:nq] + red.D @ F
-    v = red.T @ sol.y[nq:] + red.D @ np.gradient(F, dt, axis=1)
+    x = red.T @ y[:nq] + red.D @ F
+    v = red.T @ y[nq:] + red.D @ np.gradient(F, 1.0 / loading.fs_hz, axis=1)
     return np.concatenate([x, v])
 
 

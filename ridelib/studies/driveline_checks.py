@@ -3,14 +3,15 @@
 The paper computes the forced response in the frequency domain (Eq. 7) and argues that a
 Runge-Kutta integration of Eq. (5) from rest gives the same spectrum. Here:
 
-* :func:`time_domain_check` -- solve_ivp from rest against Eq. (7) at the engine lines, with
-  the exact periodic steady state alongside;
+* :func:`time_domain_check` -- Runge-Kutta from rest (fixed-step RK4 as Simulink's ``ode4``,
+  or solve_ivp DOP853) against Eq. (7) at the engine lines, with the exact periodic steady
+  state alongside;
 * :func:`initial_state_cost` -- what a wrong initial state costs a 2 s record, from the
   exact transient ``exp(A t) (y0 - y_ss(0))``;
 * :func:`decay_time_constant_s` -- the decay of that transient, read off its peaks.
 
-The tools are the general ones of :mod:`ridelib.lumped` (:func:`~ridelib.lumped.simulate`,
-:func:`~ridelib.lumped.periodic_steady_state`, :func:`~ridelib.lumped.free_response`,
+The tools are the general ones of :mod:`ridelib.lumped` (:func:`~ridelib.lumped.simulate_rk4`,
+:func:`~ridelib.lumped.simulate`, :func:`~ridelib.lumped.periodic_steady_state`, :func:`~ridelib.lumped.free_response`,
 :func:`~ridelib.lumped.forced_response`) under :func:`ridelib.models.driveline.engine_loading`.
 """
 
@@ -33,11 +34,11 @@ class TimeDomainCheck:
     """Result of :func:`time_domain_check` (all spectra amplitude-scaled, flattop).
 
     ``time_s``, ``simulated`` and ``steady`` are the full state histories (2n, N) of the
-    solve_ivp run from rest and of the periodic steady state; ``lines_hz`` the bins compared;
+    Runge-Kutta run from rest (``method``) and of the periodic steady state; ``lines_hz`` the bins compared;
     there, ``frequency_domain`` is |Z| of Eq. (7) (``G`` times the windowed input),
     ``time_domain`` the |FFT| of the last record of the simulation and ``steady_windowed``
     that of the same record of the exact periodic steady state (the windowed *output*);
-    ``run_time_s`` is the wall time of :func:`ridelib.lumped.simulate`.
+    ``run_time_s`` is the wall time of the integration.
     """
 
     rpm: float
@@ -47,6 +48,7 @@ class TimeDomainCheck:
     simulated: np.ndarray
     steady: np.ndarray
     rtol: float
+    method: str
     run_time_s: float
     lines_hz: np.ndarray
     frequency_domain: np.ndarray
@@ -66,11 +68,14 @@ class TimeDomainCheck:
 
 def time_domain_check(car: Car, model: LumpedModel, rpm: float, *,
                       n_tiles: int = 3, n_lines: int = 4, rtol: float = 1e-4,
-                      output: int | None = None) -> TimeDomainCheck:
+                      output: int | None = None, method: str = "rk4") -> TimeDomainCheck:
     """The paper's argument, checked: Runge-Kutta from rest vs Eq. (7), at the lines.
 
-    The 2 s torque record at ``rpm`` is repeated ``n_tiles`` times and integrated from rest by
-    :func:`ridelib.lumped.simulate` (solve_ivp DOP853, ``rtol``, ``atol = 1e-6 rtol``); the
+    The 2 s torque record at ``rpm`` is repeated ``n_tiles`` times and integrated from rest:
+    ``method="rk4"`` by the fixed-step classical Runge-Kutta at the record's sample time
+    (:func:`ridelib.lumped.simulate_rk4`, Simulink's ``ode4``; ``rtol`` is not used),
+    ``"dop853"`` by :func:`ridelib.lumped.simulate` (solve_ivp DOP853, ``rtol``,
+    ``atol = 1e-6 rtol``; about 3 s of CPU per simulated second). The
     flattop spectrum of the last record of ``output`` is compared with Eq. (7)
     (:func:`ridelib.lumped.forced_response`) at the first ``n_lines`` engine lines
     (:func:`ridelib.models.driveline.excitation_lines_hz`). The periodic steady state is returned
@@ -92,15 +97,19 @@ def time_domain_check(car: Car, model: LumpedModel, rpm: float, *,
         solve_ivp relative tolerance.
     output : int, optional
         State index; default the wheel speed (the paper's state 28).
+    method : {"rk4", "dop853"}
+        The integrator.
     """
     _checks.in_range("n_tiles", n_tiles, 2, 20)
+    _checks.one_of("method", method, ("rk4", "dop853"))
     output = _output(model, output)
     exc = engine_spec.excitation(car.engine, rpm)
     record = driveline.engine_loading(car, exc)
     n_rec = record.n_samples
     run = record.repeated(n_tiles)
     t0 = time.perf_counter()
-    y = lumped.simulate(model, run, rtol=rtol, atol=1e-6 * rtol)
+    y = (lumped.simulate_rk4(model, run) if method == "rk4"
+         else lumped.simulate(model, run, rtol=rtol, atol=1e-6 * rtol))
     run_time_s = time.perf_counter() - t0
     y_ss = np.tile(lumped.periodic_steady_state(model, record), (1, n_tiles))
     resp = lumped.forced_response(model, record, [output], window=paper.WINDOW)
@@ -110,7 +119,7 @@ def time_domain_check(car: Car, model: LumpedModel, rpm: float, *,
         raise RuntimeError("time- and frequency-domain spectra have different bins")
     bins = driveline.line_bins(resp.freq_hz, driveline.excitation_lines_hz(rpm)[:n_lines])
     return TimeDomainCheck(
-        float(rpm), exc.fs_hz, output, run.time_s, y, y_ss, rtol, run_time_s,
+        float(rpm), exc.fs_hz, output, run.time_s, y, y_ss, rtol, method, run_time_s,
         resp.freq_hz[bins], np.abs(resp.Z[0, bins]), np.abs(X[bins]), np.abs(Xs[bins]),
     )
 
