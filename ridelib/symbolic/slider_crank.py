@@ -37,6 +37,8 @@ paper's Eq. (3) and Eq. (4) (checked in ``tests/test_slider_crank.py``).
 
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from .codegen import Function
@@ -82,11 +84,15 @@ inertia_torque_eq4 = (
 )
 
 
+# kept: the notebook and the tests take several orders of the same expressions, and
+# simplify and series are the slow steps (about 0.4 and 1 s each for the inertia torque)
+@functools.lru_cache(maxsize=64)
 def in_lambda(expr):
     """``expr`` with ``l`` replaced by ``r / lam`` (so a series in lam is at fixed r)."""
     return sp.simplify(expr.subs(l, r / lam))
 
 
+@functools.lru_cache(maxsize=64)
 def series_in_lambda(expr, order: int):
     """Taylor series of ``expr`` in ``lam = r/l`` at fixed r, up to and including lam**order."""
     ser = sp.series(in_lambda(expr), lam, 0, order + 1).removeO()
