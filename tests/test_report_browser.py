@@ -105,6 +105,14 @@ def check_page(browser, page_path: Path, shots: Path, *, every_position=True) ->
         assert not network, f"{page_path.name} made network requests: {network}"
         assert not errors, f"{page_path.name} console errors: {errors}"
         assert not _broken_images(page), f"{page_path.name}: {_broken_images(page)}"
+        # the shared style sheet (static/page-*.css) applied: the lab theme's variables and
+        # our page width
+        style = page.evaluate("""() => [
+            !!document.querySelector('link[rel=stylesheet][href^="static/page-"]'),
+            getComputedStyle(document.body).getPropertyValue('--jp-ui-font-size1').trim(),
+            getComputedStyle(document.querySelector('main') || document.body).maxWidth]""")
+        assert not style[0] or (style[1] and style[2] == "992px"), \
+            f"{page_path.name}: the shared style sheet is not applied ({style})"
         seen = {"sliders": []}
         n_frames = page.locator(".rl-frames").count()
         for k in range(n_frames):

@@ -68,8 +68,14 @@ def _share_mathtext_cache(fig) -> None:
 
 def quantised_png(rgba) -> bytes:
     """PNG bytes of an RGBA picture (an array, or a canvas' ``buffer_rgba()``) quantised to
-    256 colours by Pillow (median cut): about 3x smaller than the full-colour PNG, for the
-    pictures stored in notebooks and reports."""
+    256 colours: the pictures shown in notebooks and reports and the figure files.
+
+    Pillow's octree quantiser at zlib level 8: about 15 ms for a 1000 x 500 px frame and a
+    quarter of its full-colour size; colours move by a level or two (white comes out 254),
+    invisible on a line plot or a colour map. (Median cut keeps a line plot's colours exactly
+    but takes 4x the time and 30 % more bytes; zlib level 9 saves 2 % of the bytes for 3x the
+    time of level 8, level 7 costs 8 % more bytes.)
+    """
     import io
 
     import numpy as np
@@ -77,8 +83,22 @@ def quantised_png(rgba) -> bytes:
 
     img = Image.fromarray(np.asarray(rgba)).convert("RGB")
     out = io.BytesIO()
-    img.quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(out, "PNG", optimize=True)
+    img.quantize(colors=256, method=Image.Quantize.FASTOCTREE).save(out, "PNG", compress_level=8)
     return out.getvalue()
+
+
+def requantised_png(png: bytes) -> bytes:
+    """``png`` (PNG bytes, e.g. a notebook's inline figure) as :func:`quantised_png` makes
+    it, or ``png`` itself when that is no smaller (a picture already in a palette, a tiny one)."""
+    import io
+
+    from PIL import Image
+
+    with Image.open(io.BytesIO(png)) as img:
+        if img.mode == "P":
+            return png
+        smaller = quantised_png(img.convert("RGBA"))
+    return smaller if len(smaller) < len(png) else png
 
 
 def _axes_list(axes, ncols: int) -> list:

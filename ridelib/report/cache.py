@@ -69,9 +69,13 @@ class State:
 
     def reusable_page(self, stem: str, hash_: str) -> dict | None:
         """The previous entry of notebook ``stem`` if its inputs are unchanged and its page
-        ``out/<stem>.html`` exists."""
+        ``out/<stem>.html`` and the style sheets it links exist."""
+        from .pages import linked_styles
+
         prev = self.previous.get("notebooks", {}).get(stem, {})
-        ok = prev.get("hash") == hash_ and (self.out / f"{stem}.html").is_file()
+        page = self.out / f"{stem}.html"
+        ok = prev.get("hash") == hash_ and page.is_file() and all(
+            (self.out / css).is_file() for css in linked_styles(page.read_text(encoding="utf-8")))
         return prev if ok else None
 
     def reusable_figures(self) -> bool:

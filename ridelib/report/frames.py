@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import io
 import json
 import re
 import time
@@ -138,15 +139,19 @@ def frame_pictures(name: str, car, op, *, dpi: int = FRAME_DPI):
 
 
 def write_figure_files(names, folder, car, op) -> list[Path]:
-    """``folder/<name>.png`` (200 dpi) and ``.pdf`` of each figure of ``car`` at ``op`` (its
-    sliders at their start values)."""
+    """``folder/<name>.png`` (200 dpi, a 256-colour palette) and ``.pdf`` of each figure of
+    ``car`` at ``op`` (its sliders at their start values)."""
+    from ..figures.rendering import requantised_png
+
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     for name in names:
         fig, _status = _draw(name, car, op, bind(name, car, op).defaults())
         try:
-            fig.savefig(folder / f"{name}.png", dpi=FIGURE_DPI, metadata={"Software": None})
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=FIGURE_DPI, metadata={"Software": None})
+            (folder / f"{name}.png").write_bytes(requantised_png(buf.getvalue()))
             fig.savefig(folder / f"{name}.pdf", metadata={"Creator": None, "Producer": None,
                                                           "CreationDate": None})
         finally:

@@ -66,8 +66,24 @@ def math_svg(tex: str, *, size_pt: float) -> tuple[str, float, float] | None:
         fig.savefig(buf, format="svg", metadata={"Date": None}, transparent=True)
     except Exception:  # anything mathtext cannot parse stays as TeX source
         return None
-    uri = "data:image/svg+xml;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+    svg = _compact_svg(buf.getvalue().decode("utf-8"))
+    uri = "data:image/svg+xml;base64," + base64.b64encode(svg.encode("utf-8")).decode("ascii")
     return uri, height, depth
+
+
+_SVG_NOISE = re.compile(r"<\?xml.*?\?>|<!DOCTYPE.*?>|<metadata>.*?</metadata>|<!--.*?-->", re.S)
+
+
+def _compact_svg(svg: str) -> str:
+    """matplotlib's SVG without what a browser does not draw (the XML declaration, doctype,
+    RDF metadata and comments), its line breaks -- one per path command -- as single spaces
+    and no spaces around path commands: about a third fewer bytes, the same picture."""
+    svg = _SVG_NOISE.sub("", svg)
+    svg = re.sub(r"\s*\n\s*", " ", svg)
+    # path data needs no space around its command letters: "M 244 6509 L 5803" -> "M244 6509L5803"
+    svg = re.sub(r'\bd="([^"]*)"',
+                 lambda m: 'd="' + re.sub(r"\s*([A-Za-z])\s*", r"\1", m.group(1)) + '"', svg)
+    return re.sub(r">\s+<", "><", svg).strip()
 
 
 def _image(tex: str, display: bool) -> str:
