@@ -4,6 +4,7 @@ summary's ``car`` section, a changed value in the car folder running the noteboo
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import itertools
 import json
@@ -59,7 +60,16 @@ def test_report_files_and_log(synthetic_report):
     assert not list(out.parent.glob(".reports.*")), "scratch folders left behind"
     assert out.stat().st_mode & 0o777 == 0o755 and (out / "summary.json").stat().st_mode & 0o4
     total = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
-    assert total < 3e6  # two tiny notebooks: the lab CSS (~0.25 MB/page) dominates
+    assert total < 1e6  # two tiny notebooks: the lab CSS (~0.26 MB, once) dominates
+    # the pages share one style sheet, nbconvert's lab style and ours, in static/
+    (css,) = sorted((out / "static").iterdir())
+    assert re.fullmatch(r"page-[0-9a-f]{16}\.css", css.name)
+    assert "--jp-ui-font-size1" in css.read_text() and ".rl-frames" in css.read_text()
+    for page in ("01_alpha.html", "02_beta.html"):
+        text = (out / page).read_text(encoding="utf-8")
+        head = text[:text.index("</head>")]
+        assert f'<link rel="stylesheet" href="static/{css.name}">' in head
+        assert "<style" not in head, f"{page}: a style sheet left inline"
 
 
 @pytest.mark.parametrize("page", ["index.html", "01_alpha.html", "02_beta.html"])
@@ -81,10 +91,10 @@ REPO_REPORT = Path(__file__).resolve().parent.parent / "reports"
 
 @pytest.mark.skipif(not (REPO_REPORT / "index.html").is_file(), reason="no reports/ built yet")
 def test_repo_report_size_and_offline():
-    """The report of ``make report``: under the 20 MB budget, nothing from a network."""
+    """The report of ``make report``: under the 10 MB budget, nothing from a network."""
     total = sum(p.stat().st_size for p in REPO_REPORT.rglob("*") if p.is_file()
                 and "screenshots" not in p.parts)
-    assert total < 20e6, f"reports/ holds {total / 1e6:.1f} MB"
+    assert total < 10e6, f"reports/ holds {total / 1e6:.1f} MB"
     for page in REPO_REPORT.glob("*.html"):
         assert report.external_references(page.read_text(encoding="utf-8")) == [], page.name
 
@@ -102,6 +112,9 @@ def test_notebook_page_content(synthetic_report):
     static = [i for i in soup.select(".jp-OutputArea-output img")
               if i["src"].startswith("data:image/png;base64,")]
     assert static, "the static figure is inline"
+    for img in static:  # in a 256-colour palette (PNG colour type 3)
+        raw = base64.b64decode(img["src"].split(",", 1)[1])
+        assert raw[25] == 3, "an inline figure kept its full-colour PNG"
     # maths typeset into inline SVG, code spans untouched
     maths = soup.select("img.rl-math, img.rl-math-display")
     assert {m["alt"] for m in maths} >= {r"\omega t", r"\omega = 2\pi f", r"T = \frac{1}{f}."}
@@ -230,6 +243,40 @@ def test_unchanged_notebooks_are_reused(report_copy, monkeypatch):
     assert "(unchanged, reused)" not in log  # --force redraws the figure files too
 
 
+def test_the_longest_notebook_starts_first(tmp_path, synthetic_figure):
+    """With one kernel at a time the notebook expected to take longest (the time recorded in
+    it) runs first; the pages keep the notebook order."""
+    nb_dir = write_synthetic_notebooks(tmp_path / "nb")
+    for name, seconds in (("01_alpha", 2), ("02_beta", 50)):
+        nb = nbformat.read(nb_dir / f"{name}.ipynb", as_version=4)
+        nb.metadata["ridelib"] = {"execute_s": seconds}
+        nbformat.write(nb, nb_dir / f"{name}.ipynb")
+    log = build_quiet(tmp_path / "r", nb_dir, jobs=1)
+    beta = log.index("02_beta.ipynb: executing ... (about 50 s when last committed)")
+    assert beta < log.index("01_alpha.ipynb: executing ... (about 2 s when last committed)")
+    soup = BeautifulSoup((tmp_path / "r" / "index.html").read_text(encoding="utf-8"),
+                         "html.parser")
+    links = [a["href"] for a in soup.find_all("a") if a["href"].endswith(".html")]
+    assert links.index("01_alpha.html") < links.index("02_beta.html")
+
+
+def test_report_kernels_run_one_blas_thread(tmp_path):
+    """Side by side, each kernel of the report has one BLAS thread (the environment it is
+    started with); a notebook executed alone keeps the environment it is given."""
+    from ridelib.report import run
+
+    path = tmp_path / "env.ipynb"
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(
+        "import os\nprint(os.environ.get('OPENBLAS_NUM_THREADS', 'unset'))")]
+    nbformat.write(nb, path)
+    with run.Runner(workers=2) as runner:
+        done, _ = runner.submit("[1/1]", path).result()
+    assert done.cells[0].outputs[0]["text"] == "1\n"
+    alone = run.execute(path, env={"OPENBLAS_NUM_THREADS": "3"})
+    assert alone.cells[0].outputs[0]["text"] == "3\n"
+
+
 def test_execute_in_place(tmp_path, capsys):
     nb_dir = write_synthetic_notebooks(tmp_path / "nb", fail_in="02_beta")
     beta = nb_dir / "02_beta.ipynb"
@@ -243,6 +290,16 @@ def test_execute_in_place(tmp_path, capsys):
     assert code[-1].outputs[0]["text"] == "beta says 42\n"
     assert not any("execution" in c.metadata for c in code)  # no timing churn in diffs
     assert "executing 02_beta.ipynb" in capsys.readouterr().out
+    # the time it took, in whole seconds, kept while a re-run is within a factor 1.5 ...
+    took = report.run.expected_seconds(done)
+    assert took is not None and took >= 1 and float(took).is_integer()
+    report.execute_in_place([beta])
+    assert report.run.expected_seconds(nbformat.read(beta, as_version=4)) == took
+    # ... and written anew when it is not
+    done.metadata["ridelib"] = {"execute_s": 1000}
+    nbformat.write(done, beta)
+    report.execute_in_place([beta])
+    assert report.run.expected_seconds(nbformat.read(beta, as_version=4)) < 1000
 
     failing = write_synthetic_notebooks(tmp_path / "nb2", fail_in="02_beta") / "02_beta.ipynb"
     before = failing.read_bytes()

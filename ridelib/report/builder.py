@@ -3,8 +3,8 @@
 Everything is written into a scratch folder next to ``out`` that replaces it only when every
 step succeeded (:func:`_swap`); entries of the old folder that the build does not own (e.g.
 benchmark output) are carried over. Notebooks run side by side, one kernel per core
-(:class:`ridelib.report.run.Runner`), while the main thread writes the summary and draws the
-slider frames and figure files (:class:`_Drawing`).
+(:class:`ridelib.report.run.Runner`), while the main thread draws the slider frames and figure
+files (:class:`_Drawing`) and a thread writes the summary.
 """
 
 from __future__ import annotations
@@ -20,10 +20,11 @@ from typing import NamedTuple
 from . import cache, frames, index, pages, run
 
 #: Above this total size (bytes) the build warns: frames are too many or too large.
-SIZE_WARN_BYTES = 20_000_000
+SIZE_WARN_BYTES = 10_000_000
 #: Top-level entries of the report folder the build owns; anything else found in the previous
 #: report folder (e.g. benchmark output) is carried over into the new one.
-_OWNED = re.compile(r"^(index\.html|summary\.json|\.build\.json|figures|screenshots|.*\.html)$")
+_OWNED = re.compile(
+    r"^(index\.html|summary\.json|\.build\.json|figures|screenshots|static|.*\.html)$")
 
 
 def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
@@ -76,7 +77,7 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
         print(f"== car {car.name} ({car_folder})", flush=True)
         written = {}
 
-        def write_summary():  # in the main thread while the first notebooks run
+        def write_summary():  # in a thread while the notebooks run
             print(f"== summary -> {out / 'summary.json'}", flush=True)
             written["doc"] = summary.write(tmp / "summary.json", car, op, sections,
                                            verbose=True)
@@ -118,7 +119,7 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    warn = "  WARNING: above the 20 MB budget" if size > SIZE_WARN_BYTES else ""
+    warn = "  WARNING: above the 10 MB budget" if size > SIZE_WARN_BYTES else ""
     print(f"== report {out}/index.html: {size / 1e6:.1f} MB{warn}; "
           f"total {time.perf_counter() - t_all:.1f} s", flush=True)
     return out
@@ -127,10 +128,13 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
 def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
                     meanwhile=None):
     """Write one page per notebook into ``tmp``: copied from the previous build if its inputs
-    are unchanged, else executed with ``parameters`` (``jobs`` at once) and exported, while
-    the main thread calls ``meanwhile()`` (the summary) and ``drawing`` draws the frames the
-    pages need and then its other work. Return ``(pages, built)``: ``[(file, title, stem)]``
-    in notebook order and stem -> what was done."""
+    are unchanged, else executed with ``parameters`` (``jobs`` at once) and exported, while a
+    thread calls ``meanwhile()`` (the summary: mostly waiting for its Monte Carlo's worker
+    processes) and the main thread's ``drawing`` draws the frames the pages need and then its
+    other work. A failure of either stops the build. Return ``(pages, built)``: ``[(file,
+    title, stem)]`` in notebook order and stem -> what was done."""
+    from concurrent.futures import ThreadPoolExecutor
+
     import nbformat
 
     n = len(nb_paths)
@@ -140,49 +144,90 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
         h = state.input_hash(path)
         plan.append(_Item(f"[{i}/{n}]", path, h, state.reusable_page(path.stem, h)))
     todo = [it for it in plan if it.reuse is None]
-    last = {it.path.stem: state.last_execute_s(it.path.stem) for it in todo}
-    known_s = [t for t in last.values() if t is not None]
+    expected = {it.path.stem: _expected(state, it.path) for it in todo}
+    known_s = [t for t, _ in expected.values() if t is not None]
     if known_s:
-        print(f"== {len(todo)} to execute, {len(plan) - len(todo)} unchanged; the last build "
-              f"executed {len(known_s)} of them in {sum(known_s):.0f} s", flush=True)
-    made, built = [], {}
-    with run.Runner(parameters, jobs) as runner:
-        futures = {it.path.stem: runner.submit(it.label, it.path, last[it.path.stem])
-                   for it in todo}
+        print(f"== {len(todo)} to execute, {len(plan) - len(todo)} unchanged; expected "
+              f"{sum(known_s):.0f} s of execution for {len(known_s)} of them", flush=True)
+    # the longest first: the last to start are short, so no core idles at the end
+    order = sorted(todo, key=lambda it: -(expected[it.path.stem][0] or 0.0))
+    built = {}
+    with run.Runner(parameters, jobs) as runner, \
+            ThreadPoolExecutor(1, thread_name_prefix="ridelib-summary") as aside, \
+            _one_blas_thread(runner.workers > 1):
+        futures = {it.path.stem: runner.submit(it.label, it.path, expected[it.path.stem][1])
+                   for it in order}
+        watched = list(futures.values())
         if meanwhile is not None:
-            meanwhile()
+            watched.append(aside.submit(meanwhile))
         needed = {}  # the slider figures of each page, drawn in page order
         for it in todo:
             shown, appended = frames.page_figures(nbformat.read(it.path, as_version=4),
                                                   it.path.stem, known)
             needed[it.path.stem] = shown + appended
         drawing.add_frames(f for fs in needed.values() for f in fs)
-        for label, path, h, reuse in plan:
+        entries = {}  # stem -> (file, title, stem), put in notebook order at the end
+        for label, path, _h, reuse in plan:
             stem, page_name = path.stem, f"{path.stem}.html"
             if reuse is not None:
                 shutil.copy2(state.out / page_name, tmp / page_name)
+                for css in pages.linked_styles((tmp / page_name).read_text(encoding="utf-8")):
+                    (tmp / css).parent.mkdir(exist_ok=True)
+                    shutil.copy2(state.out / css, tmp / css)
                 state.record(stem, reuse)
                 built[stem] = "reused (unchanged)"
-                made.append((page_name, reuse.get("title", stem), stem))
+                entries[stem] = (page_name, reuse.get("title", stem), stem)
                 print(f"{label} {path.name}: unchanged, skipped (reusing {page_name})",
                       flush=True)
-                continue
-            drawing.until(futures[stem], needed[stem], futures.values())
+        # each page is exported as soon as its notebook ran and its frames are drawn, in
+        # whatever order the notebooks finish
+        waiting = {it.path.stem: (futures[it.path.stem], needed[it.path.stem]) for it in todo}
+        by_stem = {it.path.stem: it for it in todo}
+        while waiting:
+            stem = drawing.next_ready(waiting, watched)
+            del waiting[stem]
+            it, page_name = by_stem[stem], f"{stem}.html"
             nb, t_exec = futures[stem].result()
             t0 = time.perf_counter()
-            (tmp / page_name).write_text(pages.export_page(nb, stem, frames=drawing.frames),
-                                         encoding="utf-8")
+            pages.write_page(tmp, page_name, pages.export_page(nb, stem, frames=drawing.frames))
             title = pages.title(nb, stem)
-            state.record(stem, {"hash": h, "title": title, "execute_s": round(t_exec, 2)})
+            state.record(stem, {"hash": it.hash, "title": title, "execute_s": round(t_exec, 2)})
             built[stem] = f"executed in {t_exec:.1f} s"
-            made.append((page_name, title, stem))
+            entries[stem] = (page_name, title, stem)
             slow = run.slowest_cell(nb)
             slow = f" (slowest: cell {slow[0]}, {slow[1]:.1f} s)" if slow else ""
-            print(f"      {path.name}: executed in {t_exec:.1f} s{slow}; page "
+            print(f"      {it.path.name}: executed in {t_exec:.1f} s{slow}; page "
                   f"{(tmp / page_name).stat().st_size / 1e6:.2f} MB, exported in "
                   f"{time.perf_counter() - t0:.1f} s", flush=True)
+        made = [entries[it.path.stem] for it in plan]
         drawing.finish()
+        for f in watched:
+            f.result()  # the summary's failure, if it came after the last page
     return made, built
+
+
+def _one_blas_thread(on: bool):
+    """One BLAS thread in this process while kernels run on the other cores (as in each
+    kernel, :data:`ridelib.report.run.ONE_THREAD_ENV`)."""
+    import contextlib
+
+    if not on:
+        return contextlib.nullcontext()
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def _expected(state, path: Path) -> tuple[float | None, str]:
+    """``(seconds, text)`` notebook ``path`` is expected to take: the last build's time, else
+    the one recorded in the notebook when it was last executed in place."""
+    import nbformat
+
+    t = state.last_execute_s(path.stem)
+    if t is not None:
+        return t, f"last build: {t:.0f} s"
+    t = run.expected_seconds(nbformat.read(path, as_version=4))
+    return t, ("" if t is None else f"about {t:.0f} s when last committed")
 
 
 class _Item(NamedTuple):
@@ -222,14 +267,29 @@ class _Drawing:
         frames.write_figure_files([self._files_todo.popleft()], self.folder, self.car, self.op)
         self.t_files += time.perf_counter() - t0
 
-    def until(self, fut, names, futures) -> None:
-        """Draw until notebook ``fut`` ran and the frames ``names`` are drawn; raise the
-        first notebook failure as soon as it happens."""
-        while self._pending() and not (fut.done() and all(n in self.frames for n in names)):
-            for f in futures:
+    def next_ready(self, waiting: dict, watched) -> str:
+        """The first page of ``waiting`` (stem -> (notebook future, frame names)) whose
+        notebook ran and whose frames are drawn; drawing meanwhile (its frames first), else
+        waiting for a notebook. Raises the first failure of ``watched`` as soon as it
+        happens."""
+        from concurrent.futures import FIRST_COMPLETED, wait
+
+        while True:
+            for f in watched:
                 if f.done() and not f.cancelled() and f.exception() is not None:
                     raise f.exception()
-            self._step()
+            for stem, (fut, names) in waiting.items():
+                if fut.done() and all(n in self.frames for n in names):
+                    return stem
+            ran = [n for fut, names in waiting.values() if fut.done() for n in names
+                   if n not in self.frames]
+            if ran:  # a notebook that ran waits for these frames: draw them next
+                self.frames[ran[0]]  # noqa: B018  (drawn on first look-up)
+            elif self._pending():
+                self._step()
+            else:
+                wait([f for f in watched if not f.done()], timeout=1.0,
+                     return_when=FIRST_COMPLETED)
 
     def finish(self) -> None:
         while self._pending():

@@ -66,8 +66,14 @@ def inject_parameters(nb, parameters: dict) -> None:
     nb.cells.insert(i + 1, cell)
 
 
+#: The environment of the report's kernels, each on its own core: one BLAS thread each. A
+#: second thread only waits for a core the other kernels, the summary's Monte Carlo and the
+#: frames hold (on 2 busy cores a 0.5 s cell of small products was seen taking 20 s).
+ONE_THREAD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True,
-            started=None, parameters: dict | None = None):
+            started=None, parameters: dict | None = None, env: dict | None = None):
     """Execute notebook ``path`` top to bottom in a fresh kernel; return the notebook node.
 
     The kernel runs in the notebook's folder. ``parameters`` (e.g. ``{"car_folder":
@@ -75,7 +81,9 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
     (:func:`inject_parameters`). Any failure (an exception in a cell, a cell timeout, a dead
     kernel) raises :class:`NotebookError` naming the notebook, the cell index (0-based, as in
     ``nb.cells``) and the exception's last line. ``started(kernel_manager)``, if given, is
-    called once the kernel runs (the report uses it to stop a build early).
+    called once the kernel runs (the report uses it to stop a build early). ``env`` adds
+    environment variables for the kernel (nbclient passes them to the kernel manager's
+    ``start_kernel``).
     """
     import nbformat
     from nbclient import NotebookClient
@@ -114,7 +122,7 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
         extra_arguments=["--IPKernelApp.log_level=CRITICAL"],
     )
     try:
-        client.execute()
+        client.execute(**({"env": {**os.environ, **env}} if env else {}))
     except CellExecutionError as exc:
         idx = current["index"]
         last = _last_line(exc.traceback) or f"{exc.ename}: {exc.evalue}"
@@ -172,11 +180,27 @@ def _cell_message(path: Path, nb, idx: int, what: str) -> str:
     return f"{path.name}: cell {n} {what}\n  (cell {n} starts with: {first[:80]!r})"
 
 
+#: Notebook metadata key of what the workbook records in a notebook: ``{"execute_s": s}``, how
+#: long it took when last executed in place (:func:`execute_in_place`).
+METADATA_KEY = "ridelib"
+#: :func:`execute_in_place` keeps the recorded time unless the new one is this factor off
+#: (a re-run of an unchanged notebook leaves the file as it was).
+EXPECTED_BAND = 1.5
+
+
+def expected_seconds(nb) -> float | None:
+    """How long notebook ``nb`` took when last executed in place (None: not recorded)."""
+    t = nb.metadata.get(METADATA_KEY, {}).get("execute_s")
+    return float(t) if isinstance(t, int | float) and t > 0 else None
+
+
 def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
     """Re-execute notebooks in place, in order (default: every notebook), for committing.
 
-    Each notebook is written atomically only after it ran without error, without timing
-    metadata (re-running an unchanged notebook gives a small diff) and **with** the ipywidgets
+    Each notebook is written atomically only after it ran without error, without nbclient's
+    timing metadata (re-running an unchanged notebook gives a small diff), with the time it
+    took in ``metadata.ridelib.execute_s`` (whole seconds, kept while within a factor
+    :data:`EXPECTED_BAND`: the report starts the longest notebooks first) and **with** the ipywidgets
     state (``nb.metadata.widgets``, recorded by nbclient): JupyterLab then shows each slider
     cell's sliders and figure (ipympl's canvas keeps its last image in the state) when the
     notebook is opened, before it is run. Each slider cell's output also carries a static
@@ -194,6 +218,9 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
         print(f"[{i}/{len(todo)}] executing {p.name} ...", flush=True)
         t0 = time.perf_counter()
         nb = execute(p, record_timing=False)
+        took, recorded = time.perf_counter() - t0, expected_seconds(nb)
+        if recorded is None or not recorded / EXPECTED_BAND <= took <= recorded * EXPECTED_BAND:
+            nb.metadata[METADATA_KEY] = {"execute_s": max(1, round(took))}
         text = nbformat.writes(nb)
         atomic_write_text(p, text if text.endswith("\n") else text + "\n")  # as nbformat.write
         print(f"      {p.name} written in {time.perf_counter() - t0:.1f} s", flush=True)
@@ -274,18 +301,19 @@ class Runner:
         self._lock = threading.Lock()
         self._stop = False
 
-    def submit(self, label: str, path: Path, expected_s: float | None = None):
-        """Queue notebook ``path`` (``expected_s``: its last execution time, printed as what
-        to expect); the future gives ``(notebook node, seconds)``."""
-        return self._pool.submit(self._run, label, path, expected_s)
+    def submit(self, label: str, path: Path, expected: str = ""):
+        """Queue notebook ``path`` (``expected``: what to expect, printed as it starts, e.g.
+        ``"last build: 12 s"``); the future gives ``(notebook node, seconds)``."""
+        return self._pool.submit(self._run, label, path, expected)
 
-    def _run(self, label, path, expected_s=None):
+    def _run(self, label, path, expected=""):
         if self._stop:
             raise NotebookError(f"{path.name}: not run (build stopped)")
-        last = "" if expected_s is None else f" (last build: {expected_s:.0f} s)"
-        print(f"{label} {path.name}: executing ...{last}", flush=True)
+        print(f"{label} {path.name}: executing ...{f' ({expected})' if expected else ''}",
+              flush=True)
         t0 = time.perf_counter()
-        nb = execute(path, started=self._started, parameters=self.parameters)
+        nb = execute(path, started=self._started, parameters=self.parameters,
+                     env=ONE_THREAD_ENV if self.workers > 1 else None)
         return nb, time.perf_counter() - t0
 
     def _started(self, km):
