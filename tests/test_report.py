@@ -181,17 +181,19 @@ def _pin_code(monkeypatch, empty: Path):
     real = cache.code_and_data_digest
     empty.mkdir(exist_ok=True)
     monkeypatch.setattr(cache, "code_and_data_digest",
-                        lambda root=None, car_folder=None: real(empty, car_folder))
-    return lambda car_folder: real(empty, car_folder)
+                        lambda root=None, car_folder=None, **kw: real(empty, car_folder, **kw))
+    return lambda car_folder, **kw: real(empty, car_folder, **kw)
 
 
 def _pin_digest(monkeypatch, out: Path, nb_dir: Path) -> None:
     """Pin the ridelib/data digest and record the previous build in ``out`` as made with it
     from the notebooks in ``nb_dir`` (for the paper's car)."""
-    digest = _pin_code(monkeypatch, out.parent / "empty")(Path(paper_car_folder()))
+    pinned = _pin_code(monkeypatch, out.parent / "empty")
+    digest = pinned(Path(paper_car_folder()))
+    pages = pinned(Path(paper_car_folder()), car_listing_only=True)
     state = json.loads((out / ".build.json").read_text())
     for stem, entry in state["notebooks"].items():
-        entry["hash"] = cache.input_hash(nb_dir / f"{stem}.ipynb", digest)
+        entry["hash"] = cache.input_hash(nb_dir / f"{stem}.ipynb", pages)
     state["figures"]["digest"] = digest
     (out / ".build.json").write_text(json.dumps(state))
 
@@ -271,7 +273,7 @@ def test_report_kernels_run_one_blas_thread(tmp_path):
         "import os\nprint(os.environ.get('OPENBLAS_NUM_THREADS', 'unset'))")]
     nbformat.write(nb, path)
     with run.Runner(workers=2) as runner:
-        done, _ = runner.submit("[1/1]", path).result()
+        done, _, _ = runner.submit("[1/1]", path).result()
     assert done.cells[0].outputs[0]["text"] == "1\n"
     alone = run.execute(path, env={"OPENBLAS_NUM_THREADS": "3"})
     assert alone.cells[0].outputs[0]["text"] == "3\n"
@@ -442,3 +444,60 @@ def test_a_report_is_of_the_car_folder_it_is_given(tmp_path, mazda, monkeypatch)
     assert "01_car.ipynb: executing" in log and "skipped" not in log
     assert "| sprung 1200.0 |" in page.get_text()
     assert changed["folder_sha256"] == summary.folder_hash(car) != doc["folder_sha256"]
+
+
+# ------------------------------------------------------------------ what a page depends on
+READ_NOTEBOOKS = {
+    "01_body": ["import ridelib as rl", parameters_cell(),
+                "car = rl.car.Car.load(car_folder)\nprint('sprung', car.body.sprung_mass_kg)"],
+    "02_cushion": ["import ridelib as rl", parameters_cell(),
+                   "car = rl.car.Car.load(car_folder)\nprint('cushion', car.cushion.kc_n_per_m)"],
+    "03_file": ["from pathlib import Path", parameters_cell(),
+                "print(len((Path(car_folder) / 'car.toml').read_text()))"],
+    "04_none": ["print(6 * 7)", parameters_cell()],
+}
+
+
+def test_a_changed_value_runs_again_exactly_the_notebooks_that_read_it(
+        tmp_path, mazda, monkeypatch):
+    """Pages are keyed by what their notebook read of the car: the part holding a changed
+    value runs again the notebooks that read it (and one that opened the changed file
+    itself), no other; a file added to the car folder runs all."""
+    import shutil
+
+    car = tmp_path / "car"
+    shutil.copytree(mazda.folder, car)
+    nb_dir = tmp_path / "nb"
+    nb_dir.mkdir()
+    for stem, cells in READ_NOTEBOOKS.items():
+        nbformat.write(_notebook(cells), nb_dir / f"{stem}.ipynb")
+    _pin_code(monkeypatch, tmp_path / "empty")
+    out = tmp_path / "reports"
+
+    def executed():
+        log = build_quiet(out, nb_dir, car, figures=[])
+        ran = {s for s in READ_NOTEBOOKS if f"{s}.ipynb: executing" in log}
+        kept = {s for s in READ_NOTEBOOKS if f"{s}.ipynb: unchanged, skipped" in log}
+        assert ran | kept == set(READ_NOTEBOOKS) and not ran & kept
+        return ran
+
+    assert executed() == set(READ_NOTEBOOKS)
+    reads = json.loads((out / ".build.json").read_text())["notebooks"]
+    assert [p for _f, _v, p in reads["01_body"]["reads"]["parts"]] == ["body"]
+    assert reads["03_file"]["reads"]["files"] == [str((car / "car.toml").resolve())]
+    assert reads["04_none"]["reads"] == {"parts": [], "files": []}
+    assert executed() == set()
+
+    def edit(old, new):
+        toml = car / "car.toml"
+        text = toml.read_text()
+        assert text.count(old) == 1
+        toml.write_text(text.replace(old, new))
+
+    edit("kc_n_per_m = { value = 9.0e4", "kc_n_per_m = { value = 9.5e4")
+    assert executed() == {"02_cushion", "03_file"}
+    assert "cushion 95000.0" in (out / "02_cushion.html").read_text(encoding="utf-8")
+    edit("sprung_mass_kg = { value = 1190.0", "sprung_mass_kg = { value = 1200.0")
+    assert executed() == {"01_body", "03_file"}
+    (car / "NOTES.txt").write_text("a new file in the car folder\n")
+    assert executed() == set(READ_NOTEBOOKS)

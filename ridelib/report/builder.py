@@ -83,8 +83,9 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
                                            verbose=True)
             (tmp / "summary.json").chmod(0o644)
 
-        state = cache.State(out, cache.code_and_data_digest(car_folder=car_folder), fig_names,
-                            force=force)
+        state = cache.State(
+            out, cache.code_and_data_digest(car_folder=car_folder), fig_names, force=force,
+            page_digest=cache.code_and_data_digest(car_folder=car_folder, car_listing_only=True))
         drawing = _Drawing(tmp / "figures", car, op)
         reuse_figs = state.reusable_figures()
         if reuse_figs:  # they depend on ridelib and data only
@@ -94,7 +95,8 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
         else:
             drawing.add_files(fig_names)
         made, built = _notebook_pages(nb_paths, tmp, state, known, drawing,
-                                      {"car_folder": str(car_folder)}, jobs, write_summary)
+                                      {"car_folder": str(car_folder)}, jobs, write_summary,
+                                      record_reads=car_folder)
         doc = written["doc"]
         print(f"== {len(fig_names)} figure file(s) in {out / 'figures'} "
               + ("(unchanged, reused)" if reuse_figs else f"({drawing.t_files:.1f} s)"),
@@ -126,7 +128,7 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
 
 
 def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
-                    meanwhile=None):
+                    meanwhile=None, record_reads=None):
     """Write one page per notebook into ``tmp``: copied from the previous build if its inputs
     are unchanged, else executed with ``parameters`` (``jobs`` at once) and exported, while a
     thread calls ``meanwhile()`` (the summary: mostly waiting for its Monte Carlo's worker
@@ -152,7 +154,7 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
     # the longest first: the last to start are short, so no core idles at the end
     order = sorted(todo, key=lambda it: -(expected[it.path.stem][0] or 0.0))
     built = {}
-    with run.Runner(parameters, jobs) as runner, \
+    with run.Runner(parameters, jobs, record_reads=record_reads) as runner, \
             ThreadPoolExecutor(1, thread_name_prefix="ridelib-summary") as aside, \
             _one_blas_thread(runner.workers > 1):
         futures = {it.path.stem: runner.submit(it.label, it.path, expected[it.path.stem][1])
@@ -187,11 +189,12 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
             stem = drawing.next_ready(waiting, watched)
             del waiting[stem]
             it, page_name = by_stem[stem], f"{stem}.html"
-            nb, t_exec = futures[stem].result()
+            nb, t_exec, reads = futures[stem].result()
             t0 = time.perf_counter()
             pages.write_page(tmp, page_name, pages.export_page(nb, stem, frames=drawing.frames))
             title = pages.title(nb, stem)
-            state.record(stem, {"hash": it.hash, "title": title, "execute_s": round(t_exec, 2)})
+            state.record(stem, {"hash": it.hash, "title": title, "execute_s": round(t_exec, 2),
+                                "reads": reads, "values": cache.values_digest(reads)})
             built[stem] = f"executed in {t_exec:.1f} s"
             entries[stem] = (page_name, title, stem)
             slow = run.slowest_cell(nb)

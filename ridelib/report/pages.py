@@ -32,7 +32,7 @@ _NAV_START, _NAV_END = "<!--rl-nav-->", "<!--/rl-nav-->"
 #: The folder of the report holding the shared style sheets (linked relatively).
 STATIC = "static"
 _HEAD_STYLE = re.compile(r"<style[^>]*>(.*?)</style>\s*", re.S)
-_STYLE_LINK = re.compile(r'<link rel="stylesheet" href="(%s/page-[0-9a-f]+\.css)">' % STATIC)
+_STYLE_LINK = re.compile(rf'<link rel="stylesheet" href="({STATIC}/page-[0-9a-f]+\.css)">')
 _EXTERNAL = re.compile(
     r"""<(script|link|img|iframe|source|video|audio|embed)\b[^>]*?\b(src|href)\s*=\s*["']?"""
     r"""\s*(https?:)?//""", re.I)

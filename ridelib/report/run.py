@@ -42,6 +42,11 @@ def notebooks(notebooks_dir=None) -> list[Path]:
 #: The tag of a notebook's parameters cell and of the cell a run adds after it (papermill's
 #: convention: a tool can run the notebooks for another car the same way).
 PARAMETERS_TAG, INJECTED_TAG = "parameters", "injected-parameters"
+#: The tag of the first and last cells a report run adds to record what the notebook read of
+#: its car (:mod:`ridelib.car.reads`); they are taken out again after the run.
+READS_TAG = "ridelib-reads"
+#: Where :func:`execute` leaves that record (``nb.metadata``; the report takes it out).
+READS_KEY = "ridelib_reads"
 
 
 def inject_parameters(nb, parameters: dict) -> None:
@@ -72,8 +77,42 @@ def inject_parameters(nb, parameters: dict) -> None:
 ONE_THREAD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
+def _with_reads_recorded(nb, folder) -> None:
+    """Add the cells recording what ``nb`` reads of the cars of ``folder``: a first one
+    starting the record, a last one printing it."""
+    import nbformat
+
+    first = nbformat.v4.new_code_cell(
+        "import ridelib.car.reads as _ridelib_reads\n"
+        f"_ridelib_reads.start({str(Path(folder).resolve())!r})")
+    last = nbformat.v4.new_code_cell("print(_ridelib_reads.report_json())")
+    for cell in (first, last):
+        cell.metadata["tags"] = [READS_TAG]
+    nb.cells.insert(0, first)
+    nb.cells.append(last)
+
+
+def _take_reads(nb) -> dict | None:
+    """Remove the cells of :func:`_with_reads_recorded`; return the record the last printed."""
+    from ridelib.car import reads
+
+    record = None
+    for cell in nb.cells:
+        if READS_TAG in cell.get("metadata", {}).get("tags", []):
+            for out in cell.get("outputs", []):
+                record = reads.from_output(out.get("text", "")) or record
+    nb.cells = [c for c in nb.cells if READS_TAG not in c.get("metadata", {}).get("tags", [])]
+    return record
+
+
+def _added(cell) -> bool:
+    """A cell a run added (parameters, reads), not one of the notebook file."""
+    return bool({INJECTED_TAG, READS_TAG} & set(cell.get("metadata", {}).get("tags", [])))
+
+
 def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True,
-            started=None, parameters: dict | None = None, env: dict | None = None):
+            started=None, parameters: dict | None = None, env: dict | None = None,
+            record_reads=None):
     """Execute notebook ``path`` top to bottom in a fresh kernel; return the notebook node.
 
     The kernel runs in the notebook's folder. ``parameters`` (e.g. ``{"car_folder":
@@ -83,7 +122,9 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
     ``nb.cells``) and the exception's last line. ``started(kernel_manager)``, if given, is
     called once the kernel runs (the report uses it to stop a build early). ``env`` adds
     environment variables for the kernel (nbclient passes them to the kernel manager's
-    ``start_kernel``).
+    ``start_kernel``). ``record_reads`` (a car folder): what the notebook read of the cars of
+    that folder and which of its files it opened is left in ``nb.metadata[READS_KEY]``
+    (:mod:`ridelib.car.reads`; None if not recorded).
     """
     import nbformat
     from nbclient import NotebookClient
@@ -98,6 +139,8 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
             inject_parameters(nb, parameters)
         except ValueError as exc:
             raise NotebookError(f"{path.name}: {exc}") from None
+    if record_reads is not None:
+        _with_reads_recorded(nb, record_reads)
     current = {"index": None}
 
     def on_cell_start(cell, cell_index):
@@ -133,6 +176,8 @@ def execute(path, *, timeout: float = CELL_TIMEOUT_S, record_timing: bool = True
         if idx is None:
             raise NotebookError(f"{path.name}: could not run ({what})") from exc
         raise NotebookError(_cell_message(path, nb, idx, f"failed with {what}")) from exc
+    if record_reads is not None:
+        nb.metadata[READS_KEY] = _take_reads(nb)
     return nb
 
 
@@ -172,10 +217,12 @@ def _last_line(text) -> str:
 def _cell_message(path: Path, nb, idx: int, what: str) -> str:
     cell = nb.cells[idx]
     first = next((ln for ln in cell.source.splitlines() if ln.strip()), "").strip()
-    # the cell a run added after the parameters cell is not the file's: number as the file does
-    added = sum(INJECTED_TAG in c.get("metadata", {}).get("tags", []) for c in nb.cells[:idx])
+    # the cells a run added are not the file's: number as the file does
+    added = sum(_added(c) for c in nb.cells[:idx])
     if INJECTED_TAG in cell.get("metadata", {}).get("tags", []):
         return f"{path.name}: the parameters set by the run {what}\n  ({first[:80]!r})"
+    if READS_TAG in cell.get("metadata", {}).get("tags", []):
+        return f"{path.name}: recording what it read of the car {what}\n  ({first[:80]!r})"
     n = idx - added
     return f"{path.name}: cell {n} {what}\n  (cell {n} starts with: {first[:80]!r})"
 
@@ -200,10 +247,10 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
     Each notebook is written atomically only after it ran without error, without nbclient's
     timing metadata (re-running an unchanged notebook gives a small diff), with the time it
     took in ``metadata.ridelib.execute_s`` (whole seconds, kept while within a factor
-    :data:`EXPECTED_BAND`: the report starts the longest notebooks first) and **with** the ipywidgets
-    state (``nb.metadata.widgets``, recorded by nbclient): JupyterLab then shows each slider
-    cell's sliders and figure (ipympl's canvas keeps its last image in the state) when the
-    notebook is opened, before it is run. Each slider cell's output also carries a static
+    :data:`EXPECTED_BAND`: the report starts the longest notebooks first) and **with** the
+    ipywidgets state (``nb.metadata.widgets``, recorded by nbclient): JupyterLab then shows
+    each slider cell's sliders and figure (ipympl's canvas keeps its last image in the state)
+    when the notebook is opened, before it is run. Each slider cell's output also carries a static
     PNG of the figure at its start values (:func:`ridelib.widgets.show`) for viewers without
     the widget state. The offline report drops the state and uses precomputed frames.
     """
@@ -287,10 +334,12 @@ class Runner:
     the running kernels (those this runner started) and cancels the notebooks still queued.
     """
 
-    def __init__(self, parameters: dict | None = None, workers: int | None = None):
+    def __init__(self, parameters: dict | None = None, workers: int | None = None, *,
+                 record_reads=None):
         from concurrent.futures import ThreadPoolExecutor
 
         self.parameters = parameters
+        self.record_reads = record_reads
         self.workers = default_workers() if workers is None else int(workers)
         if self.workers < 1:
             raise ValueError(f"workers must be at least 1, got {workers!r}")
@@ -303,7 +352,8 @@ class Runner:
 
     def submit(self, label: str, path: Path, expected: str = ""):
         """Queue notebook ``path`` (``expected``: what to expect, printed as it starts, e.g.
-        ``"last build: 12 s"``); the future gives ``(notebook node, seconds)``."""
+        ``"last build: 12 s"``); the future gives ``(notebook node, seconds, reads)``, reads
+        the record of what it read of the car (``record_reads``; None when not asked)."""
         return self._pool.submit(self._run, label, path, expected)
 
     def _run(self, label, path, expected=""):
@@ -313,8 +363,9 @@ class Runner:
               flush=True)
         t0 = time.perf_counter()
         nb = execute(path, started=self._started, parameters=self.parameters,
-                     env=ONE_THREAD_ENV if self.workers > 1 else None)
-        return nb, time.perf_counter() - t0
+                     env=ONE_THREAD_ENV if self.workers > 1 else None,
+                     record_reads=self.record_reads)
+        return nb, time.perf_counter() - t0, nb.metadata.pop(READS_KEY, None)
 
     def _started(self, km):
         with self._lock:

@@ -11,8 +11,9 @@ Runge-Kutta integration of Eq. (5) from rest gives the same spectrum. Here:
 * :func:`decay_time_constant_s` -- the decay of that transient, read off its peaks.
 
 The tools are the general ones of :mod:`ridelib.lumped` (:func:`~ridelib.lumped.simulate_rk4`,
-:func:`~ridelib.lumped.simulate`, :func:`~ridelib.lumped.periodic_steady_state`, :func:`~ridelib.lumped.free_response`,
-:func:`~ridelib.lumped.forced_response`) under :func:`ridelib.models.driveline.engine_loading`.
+:func:`~ridelib.lumped.simulate`, :func:`~ridelib.lumped.periodic_steady_state`,
+:func:`~ridelib.lumped.free_response`, :func:`~ridelib.lumped.forced_response`) under
+:func:`ridelib.models.driveline.engine_loading`.
 """
 
 from __future__ import annotations
@@ -34,10 +35,11 @@ class TimeDomainCheck:
     """Result of :func:`time_domain_check` (all spectra amplitude-scaled, flattop).
 
     ``time_s``, ``simulated`` and ``steady`` are the full state histories (2n, N) of the
-    Runge-Kutta run from rest (``method``) and of the periodic steady state; ``lines_hz`` the bins compared;
-    there, ``frequency_domain`` is |Z| of Eq. (7) (``G`` times the windowed input),
-    ``time_domain`` the |FFT| of the last record of the simulation and ``steady_windowed``
-    that of the same record of the exact periodic steady state (the windowed *output*);
+    Runge-Kutta run from rest (``method``) and of the periodic steady state; ``lines_hz``
+    the bins compared; there, ``frequency_domain`` is |Z| of Eq. (7) (``G`` times the
+    windowed input), ``time_domain`` the |FFT| of the last record of the simulation and
+    ``steady_windowed`` that of the same record of the exact periodic steady state (the
+    windowed *output*);
     ``run_time_s`` is the wall time of the integration.
     """
 
