@@ -10,8 +10,10 @@ before and after:
   before the notebooks ran side by side);
 * **report, warm** -- the same command again without ``--force``: nothing changed;
 * **report, one value changed** -- a copy of the paper's car folder reported once, one value
-  of its ``car.toml`` changed (the sprung mass +1 %), reported again: what a user editing
-  their car waits for;
+  of its ``car.toml`` changed and reported again, twice: the sprung mass +1 % (every page
+  shows the car's sprung mass: every notebook runs again) and then the seat cushion's
+  stiffness +5 % (only the notebooks that read the cushion): what a user editing their car
+  waits for;
 * **summary** cold (empty store) and warm;
 * **make test**'s two parts, ``pytest tests`` and nbval over the notebooks (``--test``; about
   10 min).
@@ -103,17 +105,15 @@ def run(with_test: bool = False) -> str:
         shutil.copytree(PAPER, car)
         rep2 = tmp / "my_report"
         _run([PY, "-m", "ridelib", "report", "--car", str(car), "--out", str(rep2)], env)
-        toml = car / "car.toml"
-        text = toml.read_text()
-        new, n = re.subn(r"(sprung_mass_kg = \{ value = )([0-9.]+)",
-                         lambda m: f"{m[1]}{float(m[2]) * 1.01:.1f}", text, count=1)
-        if n != 1:
-            raise RuntimeError(f"{toml}: no sprung_mass_kg value to change")
-        toml.write_text(new)
-        one = _run([PY, "-m", "ridelib", "report", "--car", str(car), "--out", str(rep2)], env)
-        redone = len(re.findall(r"executing \.\.\.", one[1]))
-        rows.append(["report, one value changed (sprung mass +1 %)", one[0],
-                     _load(one[2], one[3]), f"{redone} notebook(s) executed again"])
+        for key, factor, what in (("sprung_mass_kg", 1.01, "sprung mass +1 %"),
+                                  ("kc_n_per_m", 1.05, "seat cushion stiffness +5 %")):
+            _scale_value(car / "car.toml", key, factor)
+            one = _run([PY, "-m", "ridelib", "report", "--car", str(car), "--out", str(rep2)],
+                       env)
+            redone = re.findall(r"\] (\d\d)_\w+\.ipynb: executing \.\.\.", one[1])
+            rows.append([f"report, one value changed ({what})", one[0], _load(one[2], one[3]),
+                         f"{len(redone)} notebook(s) executed again"
+                         + (f" ({', '.join(sorted(redone))})" if redone else "")])
         s_env = {"RIDELIB_CACHE": str(tmp / "store2")}
         s_cold = _run([PY, "-m", "ridelib", "summary", "--out", str(tmp / "s.json")], s_env)
         s_warm = _run([PY, "-m", "ridelib", "summary", "--out", str(tmp / "s.json")], s_env)
@@ -142,9 +142,10 @@ def run(with_test: bool = False) -> str:
     t_fr = sum(float(r[2]) for r in fr_rows)
     t_sec = sum(dt for _, dt in _sections(cold[1]))
     notes.append(f"Cold report: the notebooks' execution times add up to {t_nb:.1f} s (they "
-                 f"run side by side, a kernel per core); the main thread meanwhile writes the "
-                 f"summary ({t_sec:.1f} s) and draws the slider frames ({t_fr:.1f} s) and "
-                 f"the figure files.")
+                 f"run side by side, a kernel per core, the longest first); meanwhile a thread "
+                 f"writes the summary ({t_sec:.1f} s, mostly waiting for its Monte Carlo's "
+                 f"processes) and the main thread draws the slider frames ({t_fr:.1f} s) and "
+                 f"the figure files and exports each page when its notebook ran.")
     return "\n".join([
         "## The main jobs (benchmarks/main_jobs.py)", "", stamp, "",
         c.md_table(["job", "wall s", "target s", "met", "load (1 min)", "note"], table), "",
@@ -155,6 +156,16 @@ def run(with_test: bool = False) -> str:
         c.md_table(["figure", "frames", "s"], fr_rows), "",
         "Summary sections of the cold report taking 0.05 s or more:", "",
         c.md_table(["section", "s"], sec_rows)])
+
+
+def _scale_value(toml: Path, key: str, factor: float) -> None:
+    """Multiply the first ``key = { value = X`` of ``toml`` by ``factor``."""
+    text = toml.read_text()
+    new, n = re.subn(rf"({key} = \{{ value = )([0-9.eE+-]+)",
+                     lambda m: f"{m[1]}{float(m[2]) * factor:.6g}", text, count=1)
+    if n != 1:
+        raise RuntimeError(f"{toml}: no {key} value to change")
+    toml.write_text(new)
 
 
 def main(argv=None) -> int:
