@@ -39,8 +39,11 @@ $(VENV): $(STAMP)
 # The car the report and the summary are of: a car folder (`make report CAR=my_car`).
 CAR ?= data/cars/paper
 
+# The report's notebooks run under the BLAS perturbation of make test (below; the build's own
+# summary and frames keep the machine's kernel): make test then compares the report's runs of
+# them with the stored outputs, and nbval need not run them again.
 report: $(STAMP)
-	$(BIN)/python -m ridelib report --car $(CAR) --out reports
+	$(BIN)/python -m ridelib report --car $(CAR) --out reports --notebook-blas $(PERTURBED_KERNEL)
 
 summary: $(STAMP)
 	$(BIN)/python -m ridelib summary --car $(CAR) --out reports/summary.json
@@ -53,7 +56,8 @@ lint: $(STAMP)
 # same under another round-off, as on a user's or a new CI machine's CPU. OpenBLAS (numpy's
 # and scipy's) takes the kernel from OPENBLAS_CORETYPE; tests/test_notebooks.py checks that
 # it does. Prescott (SSE3) and ARMV8 are the generic kernels no current CPU picks by itself.
-BLAS_PERTURBATION := OPENBLAS_CORETYPE=$(if $(filter aarch64 arm64,$(shell uname -m)),ARMV8,Prescott)
+PERTURBED_KERNEL := $(if $(filter aarch64 arm64,$(shell uname -m)),ARMV8,Prescott)
+BLAS_PERTURBATION := OPENBLAS_CORETYPE=$(PERTURBED_KERNEL)
 
 # make test's workers (pytest-xdist): one per core; `make test PYTEST_WORKERS=0` runs in one
 # process. The tests are spread one by one (worksteal: the long ones do not queue behind each
@@ -61,9 +65,17 @@ BLAS_PERTURBATION := OPENBLAS_CORETYPE=$(if $(filter aarch64 arm64,$(shell uname
 # requires).
 PYTEST_WORKERS ?= auto
 
+# The notebooks' compared outputs (nbval --nbval-lax: the cells marked NBVAL_CHECK_OUTPUT)
+# are checked against a fresh run under the perturbation: the report's run of each notebook
+# when `make report` just made a current one (ridelib.report.recheck, nbval's rules), nbval's
+# own run for the others (all of them on a clean clone without a report).
+NBVAL := $(BLAS_PERTURBATION) $(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadscope --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -p no:cacheprovider
+
 test: $(STAMP) lint
 	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist worksteal tests
-	$(BLAS_PERTURBATION) $(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadscope --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -p no:cacheprovider notebooks
+	@left="$$($(BLAS_PERTURBATION) $(BIN)/python -m ridelib recheck --report reports)" \
+	  || exit 1; \
+	if [ -n "$$left" ]; then echo "$(NBVAL) $$left"; $(NBVAL) $$left; fi
 
 # Re-execute every notebook in place, top to bottom, before committing it.
 notebooks: $(STAMP)

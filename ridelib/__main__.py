@@ -35,6 +35,9 @@ def main(argv: list[str] | None = None) -> int:
     p_rep.add_argument("--force", action="store_true", help="rebuild unchanged notebooks too")
     p_rep.add_argument("--jobs", type=int, help="notebooks executed at once (default: one per "
                        "core)")
+    p_rep.add_argument("--notebook-blas", metavar="CORETYPE",
+                       help="the notebooks' kernels run OpenBLAS's CORETYPE kernel (make report: "
+                       "make test's perturbation, so that make test compares these runs)")
     p_tr = sub.add_parser("traces", help="write a car's synthetic pressure files (its cycle "
                           "model at full fidelity) into a folder")
     p_tr.add_argument("--car", default=str(DEFAULT_CAR),
@@ -44,6 +47,12 @@ def main(argv: list[str] | None = None) -> int:
                       "the paper's 1000, 2000, 3000)")
     p_tr.add_argument("--seed", type=int, default=None, help="seed of the cycle draws "
                       "(default the cycle model's)")
+    p_chk = sub.add_parser("recheck", help="compare the notebooks' checked outputs with the "
+                           "report's run of them (make test); print those left for nbval")
+    p_chk.add_argument("notebooks", nargs="*", help="notebook paths (default: all)")
+    p_chk.add_argument("--report", default="reports", help="report folder")
+    p_chk.add_argument("--kernel", help="the OPENBLAS_CORETYPE the runs must have had "
+                       "(default this process's)")
     p_exe = sub.add_parser("execute", help="re-execute notebooks in place (for committing)")
     p_exe.add_argument("notebooks", nargs="*", help="notebook paths (default: all)")
     args = parser.parse_args(argv)
@@ -60,7 +69,13 @@ def main(argv: list[str] | None = None) -> int:
         elif args.command == "report":
             from . import report
 
-            report.build(args.car, args.out, force=args.force, jobs=args.jobs)
+            report.build(args.car, args.out, force=args.force, jobs=args.jobs,
+                         notebook_blas=args.notebook_blas)
+        elif args.command == "recheck":
+            from .report import recheck
+
+            return recheck.main([*args.notebooks, "--report", args.report]
+                                + ([] if args.kernel is None else ["--kernel", args.kernel]))
         elif args.command == "traces":
             from . import engine
             from .car import Car

@@ -28,9 +28,16 @@ def _kernel(env=None) -> str:
 
 def test_make_test_runs_nbval_under_the_perturbation():
     text = MAKEFILE.read_text()
-    assert re.search(r"^BLAS_PERTURBATION := OPENBLAS_CORETYPE=", text, re.M)
-    assert re.search(r"^\t\$\(BLAS_PERTURBATION\) \$\(BIN\)/python -m pytest .*--nbval", text,
-                     re.M), "make test runs nbval without the BLAS perturbation"
+    assert re.search(r"^BLAS_PERTURBATION := OPENBLAS_CORETYPE=\$\(PERTURBED_KERNEL\)$", text,
+                     re.M)
+    assert re.search(r"^NBVAL := \$\(BLAS_PERTURBATION\) \$\(BIN\)/python -m pytest .*--nbval",
+                     text, re.M), "make test runs nbval without the BLAS perturbation"
+    # the report's runs, compared instead of nbval's, are made under it too
+    assert re.search(r"^\t\$\(BIN\)/python -m ridelib report .*--notebook-blas "
+                     r"\$\(PERTURBED_KERNEL\)$", text, re.M), \
+        "make report runs the notebooks without the BLAS perturbation"
+    assert re.search(r"\$\(BLAS_PERTURBATION\) \$\(BIN\)/python -m ridelib recheck", text), \
+        "make test compares the report's runs without the perturbation"
 
 
 def test_the_forced_kernel_reaches_openblas_and_differs_from_the_own():

@@ -270,13 +270,17 @@ def test_report_kernels_run_one_blas_thread(tmp_path):
     path = tmp_path / "env.ipynb"
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(
-        "import os\nprint(os.environ.get('OPENBLAS_NUM_THREADS', 'unset'))")]
+        "import os\nprint(os.environ.get('OPENBLAS_NUM_THREADS', 'unset'),"
+        " os.environ.get('OPENBLAS_CORETYPE', 'own'))")]
     nbformat.write(nb, path)
     with run.Runner(workers=2) as runner:
         done, _, _ = runner.submit("[1/1]", path).result()
-    assert done.cells[0].outputs[0]["text"] == "1\n"
+    assert done.cells[0].outputs[0]["text"] == "1 own\n"
+    with run.Runner(workers=2, env={"OPENBLAS_CORETYPE": "Prescott"}) as runner:
+        done, _, _ = runner.submit("[1/1]", path).result()
+    assert done.cells[0].outputs[0]["text"] == "1 Prescott\n"  # report --notebook-blas
     alone = run.execute(path, env={"OPENBLAS_NUM_THREADS": "3"})
-    assert alone.cells[0].outputs[0]["text"] == "3\n"
+    assert alone.cells[0].outputs[0]["text"] == "3 own\n"
 
 
 def test_execute_in_place(tmp_path, capsys):

@@ -17,7 +17,7 @@ from collections import deque
 from pathlib import Path
 from typing import NamedTuple
 
-from . import cache, frames, index, pages, run
+from . import cache, frames, index, pages, recheck, run
 
 #: Above this total size (bytes) the build warns: frames are too many or too large.
 SIZE_WARN_BYTES = 10_000_000
@@ -28,7 +28,8 @@ _OWNED = re.compile(
 
 
 def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
-          sections=None, figures=None, jobs: int | None = None) -> Path:
+          sections=None, figures=None, jobs: int | None = None,
+          notebook_blas: str | None = None) -> Path:
     """Build the offline report of the car of ``car_folder`` into ``out`` (see
     :mod:`ridelib.report`); return ``out``.
 
@@ -50,6 +51,11 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
         Slider figures written to ``figures/`` (default every registered one).
     jobs : int, optional
         Notebooks executed at once (default one per core, :func:`run.default_workers`).
+    notebook_blas : str, optional
+        ``OPENBLAS_CORETYPE`` of the notebooks' kernels (default this process's): ``make
+        report`` gives make test's perturbation, so that make test can compare the report's
+        runs instead of running the notebooks again (:mod:`ridelib.report.recheck`); the
+        build's own summary and frames keep the machine's kernel.
 
     Raises
     ------
@@ -86,6 +92,9 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
         state = cache.State(
             out, cache.code_and_data_digest(car_folder=car_folder), fig_names, force=force,
             page_digest=cache.code_and_data_digest(car_folder=car_folder, car_listing_only=True))
+        kernel_env = {} if notebook_blas is None else {"OPENBLAS_CORETYPE": notebook_blas}
+        state.note(car_folder=str(car_folder),
+                   coretype=kernel_env.get("OPENBLAS_CORETYPE", recheck.coretype()))
         drawing = _Drawing(tmp / "figures", car, op)
         reuse_figs = state.reusable_figures()
         if reuse_figs:  # they depend on ridelib and data only
@@ -96,7 +105,7 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
             drawing.add_files(fig_names)
         made, built = _notebook_pages(nb_paths, tmp, state, known, drawing,
                                       {"car_folder": str(car_folder)}, jobs, write_summary,
-                                      record_reads=car_folder)
+                                      record_reads=car_folder, kernel_env=kernel_env)
         doc = written["doc"]
         print(f"== {len(fig_names)} figure file(s) in {out / 'figures'} "
               + ("(unchanged, reused)" if reuse_figs else f"({drawing.t_files:.1f} s)"),
@@ -128,7 +137,7 @@ def build(car_folder, out="reports", force: bool = False, *, notebooks_dir=None,
 
 
 def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
-                    meanwhile=None, record_reads=None):
+                    meanwhile=None, record_reads=None, kernel_env=None):
     """Write one page per notebook into ``tmp``: copied from the previous build if its inputs
     are unchanged, else executed with ``parameters`` (``jobs`` at once) and exported, while a
     thread calls ``meanwhile()`` (the summary: mostly waiting for its Monte Carlo's worker
@@ -154,7 +163,7 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
     # the longest first: the last to start are short, so no core idles at the end
     order = sorted(todo, key=lambda it: -(expected[it.path.stem][0] or 0.0))
     built = {}
-    with run.Runner(parameters, jobs, record_reads=record_reads) as runner, \
+    with run.Runner(parameters, jobs, record_reads=record_reads, env=kernel_env) as runner, \
             ThreadPoolExecutor(1, thread_name_prefix="ridelib-summary") as aside, \
             _one_blas_thread(runner.workers > 1):
         futures = {it.path.stem: runner.submit(it.label, it.path, expected[it.path.stem][1])
@@ -193,8 +202,11 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
             t0 = time.perf_counter()
             pages.write_page(tmp, page_name, pages.export_page(nb, stem, frames=drawing.frames))
             title = pages.title(nb, stem)
+            kept = recheck.keep(nb, stem, it.hash)  # for make test (nbval's check)
             state.record(stem, {"hash": it.hash, "title": title, "execute_s": round(t_exec, 2),
-                                "reads": reads, "values": cache.values_digest(reads)})
+                                "reads": reads, "values": cache.values_digest(reads),
+                                "executed": kept,
+                                "executed_sha256": kept and recheck.sha256(Path(kept))})
             built[stem] = f"executed in {t_exec:.1f} s"
             entries[stem] = (page_name, title, stem)
             slow = run.slowest_cell(nb)

@@ -121,7 +121,7 @@ class State:
         self.out, self.digest, self.figure_names = Path(out), digest, list(figure_names)
         # with a page digest (the car folder by its file names) pages are keyed by their reads
         self.page_digest, self.by_reads = page_digest or digest, page_digest is not None
-        self.previous = {} if force else _read(self.out / STATE_FILE)
+        self.previous = {} if force else read_state(self.out)
         self.doc = {"schema": SCHEMA, "notebooks": {},
                     "figures": {"digest": digest, "names": self.figure_names}}
 
@@ -158,13 +158,18 @@ class State:
     def record(self, stem: str, entry: dict) -> None:
         self.doc["notebooks"][stem] = entry
 
+    def note(self, **facts) -> None:
+        """Facts of this build as a whole (its car folder, the BLAS kernel it ran under)."""
+        self.doc.update(facts)
+
     def write(self, folder) -> None:
         (Path(folder) / STATE_FILE).write_text(json.dumps(self.doc, indent=2) + "\n")
 
 
-def _read(path: Path) -> dict:
+def read_state(report_dir) -> dict:
+    """The ``.build.json`` of the report in ``report_dir`` ({} if none, or of another schema)."""
     try:
-        state = json.loads(path.read_text())
+        state = json.loads((Path(report_dir) / STATE_FILE).read_text())
     except (OSError, ValueError):
         return {}
     return state if state.get("schema") == SCHEMA else {}

@@ -230,9 +230,10 @@ def _cell_message(path: Path, nb, idx: int, what: str) -> str:
 #: Notebook metadata key of what the workbook records in a notebook: ``{"execute_s": s}``, how
 #: long it took when last executed in place (:func:`execute_in_place`).
 METADATA_KEY = "ridelib"
-#: :func:`execute_in_place` keeps the recorded time unless the new one is this factor off
-#: (a re-run of an unchanged notebook leaves the file as it was).
+#: :func:`execute_in_place` keeps the recorded time unless the new one is this factor and
+#: :data:`EXPECTED_SLACK_S` off (a re-run of an unchanged notebook leaves the file as it was).
 EXPECTED_BAND = 1.5
+EXPECTED_SLACK_S = 2.0
 
 
 def expected_seconds(nb) -> float | None:
@@ -245,14 +246,15 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
     """Re-execute notebooks in place, in order (default: every notebook), for committing.
 
     Each notebook is written atomically only after it ran without error, without nbclient's
-    timing metadata (re-running an unchanged notebook gives a small diff), with the time it
-    took in ``metadata.ridelib.execute_s`` (whole seconds, kept while within a factor
-    :data:`EXPECTED_BAND`: the report starts the longest notebooks first) and **with** the
-    ipywidgets state (``nb.metadata.widgets``, recorded by nbclient): JupyterLab then shows
-    each slider cell's sliders and figure (ipympl's canvas keeps its last image in the state)
-    when the notebook is opened, before it is run. Each slider cell's output also carries a static
-    PNG of the figure at its start values (:func:`ridelib.widgets.show`) for viewers without
-    the widget state. The offline report drops the state and uses precomputed frames.
+    timing metadata (re-running an unchanged notebook gives a small diff), with the time it took
+    in ``metadata.ridelib.execute_s`` (whole seconds, kept while within a factor
+    :data:`EXPECTED_BAND` or :data:`EXPECTED_SLACK_S`: the report starts the longest notebooks
+    first) and **with** the ipywidgets state (``nb.metadata.widgets``, recorded by nbclient):
+    JupyterLab then shows each slider cell's sliders and figure (ipympl's canvas keeps its last
+    image in the state) when the notebook is opened, before it is run. Each slider cell's output
+    also carries a static PNG of the figure at its start values (:func:`ridelib.widgets.show`)
+    for viewers without the widget state. The offline report drops the state and uses
+    precomputed frames.
     """
     import nbformat
 
@@ -266,7 +268,8 @@ def execute_in_place(paths=None, *, notebooks_dir=None) -> list[Path]:
         t0 = time.perf_counter()
         nb = execute(p, record_timing=False)
         took, recorded = time.perf_counter() - t0, expected_seconds(nb)
-        if recorded is None or not recorded / EXPECTED_BAND <= took <= recorded * EXPECTED_BAND:
+        if recorded is None or (abs(took - recorded) > EXPECTED_SLACK_S and not
+                                recorded / EXPECTED_BAND <= took <= recorded * EXPECTED_BAND):
             nb.metadata[METADATA_KEY] = {"execute_s": max(1, round(took))}
         text = nbformat.writes(nb)
         atomic_write_text(p, text if text.endswith("\n") else text + "\n")  # as nbformat.write
@@ -335,12 +338,14 @@ class Runner:
     """
 
     def __init__(self, parameters: dict | None = None, workers: int | None = None, *,
-                 record_reads=None):
+                 record_reads=None, env: dict | None = None):
         from concurrent.futures import ThreadPoolExecutor
 
         self.parameters = parameters
         self.record_reads = record_reads
         self.workers = default_workers() if workers is None else int(workers)
+        # the kernels' environment: this one's, one BLAS thread each when side by side, ``env``
+        self.env = {**(ONE_THREAD_ENV if self.workers > 1 else {}), **(env or {})}
         if self.workers < 1:
             raise ValueError(f"workers must be at least 1, got {workers!r}")
         prepare_kernel_side()
@@ -363,8 +368,7 @@ class Runner:
               flush=True)
         t0 = time.perf_counter()
         nb = execute(path, started=self._started, parameters=self.parameters,
-                     env=ONE_THREAD_ENV if self.workers > 1 else None,
-                     record_reads=self.record_reads)
+                     env=self.env or None, record_reads=self.record_reads)
         return nb, time.perf_counter() - t0, nb.metadata.pop(READS_KEY, None)
 
     def _started(self, km):
