@@ -15,8 +15,9 @@ before and after:
   stiffness +5 % (only the notebooks that read the cushion): what a user editing their car
   waits for;
 * **summary** cold (empty store) and warm;
-* **make test**'s two parts, ``pytest tests`` and nbval over the notebooks (``--test``; about
-  10 min).
+* with ``--test`` (about 10 min): ``make report`` then ``make test`` as CI runs them (the
+  notebooks checked against the report's runs), and ``make test`` without a current report
+  (nbval runs every notebook), each with an empty store.
 
 The profile of the cold report: per notebook its execution time (the report's
 ``.build.json``), per slider figure its frames' time (the report's log), the summary's
@@ -58,7 +59,7 @@ def _run(args, env=None, cwd=c.ROOT) -> tuple[float, str, tuple, tuple]:
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(map(str, args))} failed ({proc.returncode}):\n"
                            + out[-3000:])
-    print(f"  {' '.join(map(str, args[2:]))}: {dt:.1f} s", flush=True)
+    print(f"  {' '.join(map(str, args[2:] if args[0] == PY else args))}: {dt:.1f} s", flush=True)
     return dt, out, load0, os.getloadavg()
 
 
@@ -121,16 +122,23 @@ def run(with_test: bool = False) -> str:
         rows.append(["summary, warm", s_warm[0], _load(s_warm[2], s_warm[3]),
                      "the Monte Carlo read from the store"])
     if with_test:
-        # as the Makefile runs them: a worker per core (pytest-xdist)
-        t = _run([PY, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "auto", "--dist",
-                  "worksteal", "tests"])
-        rows.append(["pytest tests", t[0], _load(t[2], t[3]), ""])
-        nb = _run([PY, "-m", "pytest", "-q", "-n", "auto", "--dist", "loadscope", "--nbval-lax",
-                   "--nbval-current-env", "--nbval-cell-timeout=600", "-p", "no:cacheprovider",
-                   "notebooks"],
-                  {"OPENBLAS_CORETYPE": "Prescott"})
-        rows.append(["nbval notebooks", nb[0], _load(nb[2], nb[3]), ""])
-        rows.append(["make test (pytest + nbval)", t[0] + nb[0], "", "lint not counted"])
+        # the README's commands as CI runs them (.ci/run: make report, then make test), each
+        # with its own empty store; then make test alone, as on a clean clone without a report
+        # (nbval runs every notebook)
+        with tempfile.TemporaryDirectory() as tmp:
+            ci = {"RIDELIB_CACHE": str(Path(tmp) / "ci"), "CI": "true"}
+            rep = _run(["make", "report"], ci)
+            rows.append(["make report (CI: empty store, the previous reports/ replaced)",
+                         rep[0], _load(rep[2], rep[3]), ""])
+            t = _run(["make", "test"], ci)
+            left = re.search(r"(\d+) left for nbval", t[1])
+            rows.append(["make test (pytest + nbval)", t[0], _load(t[2], t[3]),
+                         "after make report, as CI runs it (lint included): "
+                         + (f"{left[1]} notebook(s) left for nbval" if left else "?")])
+            alone = _run(["make", "test"], {"RIDELIB_CACHE": str(Path(tmp) / "none"),
+                                            "CI": "true"})
+            rows.append(["make test without a current report", alone[0],
+                         _load(alone[2], alone[3]), "empty store: nbval runs every notebook"])
     table = [[name, f"{dt:.1f}", f"{TARGETS[name]:g}" if name in TARGETS else "-",
               ("yes" if dt <= TARGETS[name] else "**no**") if name in TARGETS else "-", load,
               note] for name, dt, load, note in rows]
