@@ -81,3 +81,13 @@ def test_bad_use():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=60, check=True).stdout
     assert "E1 no reads recorded" in out and "E2 reads already recorded" in out
+
+
+def test_a_groups_records_and_a_digest_of_some_parts_record_just_those():
+    (shown,) = _run(
+        "car = rl.car.Car.load(PAPER)\n"
+        "car.parameters('driveline'); car.parameter('body.sprung_mass_kg')\n"
+        "car.digest(['tyre', 'aero'])\n"
+        "show()\n")
+    assert shown[0] == [["", "aero"], ["", "body"], ["", "driveline"], ["", "provenance:body"],
+                        ["", "provenance:driveline"], ["", "tyre"]]

@@ -459,6 +459,9 @@ READ_NOTEBOOKS = {
     "03_file": ["from pathlib import Path", parameters_cell(),
                 "print(len((Path(car_folder) / 'car.toml').read_text()))"],
     "04_none": ["print(6 * 7)", parameters_cell()],
+    "05_records": ["import ridelib as rl", parameters_cell(),
+                   "car = rl.car.Car.load(car_folder)\n"
+                   "print(car.parameter('cushion.kc_n_per_m').source[:30])"],
 }
 
 
@@ -466,7 +469,8 @@ def test_a_changed_value_runs_again_exactly_the_notebooks_that_read_it(
         tmp_path, mazda, monkeypatch):
     """Pages are keyed by what their notebook read of the car: the part holding a changed
     value runs again the notebooks that read it (and one that opened the changed file
-    itself), no other; a file added to the car folder runs all."""
+    itself), no other; a changed source text the one that printed its group's records; a file
+    added to the car folder runs all."""
     import shutil
 
     car = tmp_path / "car"
@@ -499,7 +503,10 @@ def test_a_changed_value_runs_again_exactly_the_notebooks_that_read_it(
         toml.write_text(text.replace(old, new))
 
     edit("kc_n_per_m = { value = 9.0e4", "kc_n_per_m = { value = 9.5e4")
-    assert executed() == {"02_cushion", "03_file"}
+    assert executed() == {"02_cushion", "03_file", "05_records"}
+    edit('source = "dynamic stiffness of the loaded cushion;',
+         'source = "the dynamic stiffness of the loaded cushion;')   # a record, not a value
+    assert executed() == {"03_file", "05_records"}
     assert "cushion 95000.0" in (out / "02_cushion.html").read_text(encoding="utf-8")
     edit("sprung_mass_kg = { value = 1190.0", "sprung_mass_kg = { value = 1200.0")
     assert executed() == {"01_body", "03_file"}

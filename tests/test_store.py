@@ -192,3 +192,36 @@ def test_a_stored_runup_is_the_computed_one_and_each_input_names_its_entry(tmp_s
     cached.runup(car, op.replace(damping="physical"), "3rd")
     cached.runup(car.with_values({"driveline.J6": car.driveline.values.J6 * 1.01}), op, "3rd")
     assert len(calls) == 4
+
+
+def _seat_changed(car):
+    """``car`` with every value of the seat and its occupant moved."""
+    from ridelib.car.car import SEAT_PARTS
+
+    return car.with_values({path: p.value * 1.1 if isinstance(p.value, float) else p.value
+                            for path, p in car.parameters().items()
+                            if path.split(".")[0] in SEAT_PARTS
+                            and isinstance(p.value, float)})
+
+
+def test_the_long_studies_read_no_seat_value_and_are_named_without_it(car):
+    """The Monte Carlo's and the run-up's store entries are named by the parts the studies
+    read -- all but the seat and its occupant: changing those leaves a sample's outputs and a
+    run-up bit for bit as they were and the entries' names too; a body value renames them."""
+    from ridelib.studies import runup, uncertainty
+
+    op = OperatingPoint.paper()
+    seat = _seat_changed(car)
+    assert seat != car and seat.digest() != car.digest()
+    route = uncertainty.engine_route(car, op)
+    a, b = uncertainty.evaluate(car, op, route), uncertainty.evaluate(seat, op, route)
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    r1, r2 = runup.gear_runup(car, op, "3rd"), runup.gear_runup(seat, op, "3rd")
+    assert np.array_equal(r1.Z, r2.Z) and np.array_equal(r1.rpm, r2.rpm)
+    assert cached.entry_name(seat, op, 10, 1, "paper") == cached.entry_name(car, op, 10, 1,
+                                                                           "paper")
+    body = car.with_values({"body.sprung_mass_kg": car.body.sprung_mass_kg * 1.01})
+    assert cached.entry_name(body, op, 10, 1, "paper") != cached.entry_name(car, op, 10, 1,
+                                                                           "paper")
+    with pytest.raises(ValueError, match="no parts \\['seat'\\]"):
+        car.digest(["body", "seat"])

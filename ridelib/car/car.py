@@ -131,11 +131,18 @@ class Car:
             object.__setattr__(self, "_hash", h)
             return h
 
-    def digest(self) -> str:
+    def digest(self, parts=None) -> str:
         """SHA-256 of the car's values -- what ``==`` compares: not its name, provenance,
         folder or variant, nor where its pressure files lie (their contents' hashes are
         compared) -- the same in every process and session: a key of results stored on disk
-        (:mod:`ridelib.store`). Equal cars have equal digests."""
+        (:mod:`ridelib.store`). Equal cars have equal digests. ``parts`` (names of
+        :data:`PARTS`): of those parts only, for a result that reads no other."""
+        if parts is not None:
+            unknown = sorted(set(parts) - set(PARTS))
+            if unknown:
+                raise ValueError(f"Car.digest: no parts {unknown}; the parts are {list(PARTS)}")
+            text = ",".join(f"{n}={_canonical(getattr(self, n))}" for n in sorted(set(parts)))
+            return hashlib.sha256(text.encode()).hexdigest()
         try:
             return self.__dict__["_digest"]
         except KeyError:
@@ -313,6 +320,12 @@ class Car:
     def _repr_html_(self):
         rows = "".join(f"<tr><td>{k}</td><td>{v}</td></tr>" for k, v in self.summary().items())
         return f"<table><caption>{self.name or 'car'}</caption>{rows}</table>"
+
+
+#: The parts of a car: the compared fields of :class:`Car` (what its values are).
+PARTS = tuple(f.name for f in dataclasses.fields(Car) if f.compare)
+#: The parts of the seat and its occupant (the ride at the seat reads them; nothing else).
+SEAT_PARTS = ("cushion", "occupant", "seat_position")
 
 
 def _canonical(obj) -> str:

@@ -9,12 +9,14 @@ here runs in a user's kernel.
 **Parts** are the fields of :class:`ridelib.car.Car` (``engine``, ``driveline``, ``body``,
 ``front_axle``, ..., ``cushion``, ``name``, ``is_paper_car``), recorded per car folder and
 variant when a car's attribute is read. What reads every value records :data:`ALL`: the
-provenance (every value's record), :meth:`Car.digest` (the key of results stored on disk,
-computed by another process) and pickling (a process pool's worker reads what it wants).
-Comparing and hashing cars (a kept result looked up), making one (:meth:`Car.load`, the
-checks of ``__post_init__``) and copying one (:meth:`Car.with_values`) record nothing: the
-values a result is computed from are read when it is computed. The driveline chain
-(``car.chain``, made from the driveline and the engine's cylinders) records both.
+provenance (every value's record) as a whole, :meth:`Car.digest` (the key of results stored on
+disk, computed by another process; of some parts, those) and pickling (a process pool's worker
+reads what it wants); :meth:`Car.parameters` of a group and :meth:`Car.parameter` record the
+group's part and its records (:data:`PROVENANCE` + group). Comparing and hashing cars (a kept
+result looked up), making one (:meth:`Car.load`, the checks of ``__post_init__``) and copying
+one (:meth:`Car.with_values`) record nothing: the values a result is computed from are read when
+it is computed. The driveline chain (``car.chain``, made from the driveline and the engine's
+cylinders) records both.
 
 **Files** are those a notebook opens itself below the car folder it runs for (an audit hook,
 PEP 578, sees every ``open``), outside :meth:`Car.load`, whose reads are the parts'.
@@ -32,6 +34,9 @@ import threading
 
 #: A read of every part.
 ALL = "*"
+#: The prefix of a read of one group's records (unit, status, source, range):
+#: ``"provenance:driveline"`` (:meth:`Car.parameters` of a group, :meth:`Car.parameter`).
+PROVENANCE = "provenance:"
 #: The prefix of the line :func:`report_json` prints.
 MARK = "ridelib-reads:"
 
@@ -140,12 +145,44 @@ def _install(Car) -> None:
                 return method(*args, **kw)
         return call
 
+    def field_of(group: str) -> str:
+        from .car import _DRIVELINE_FIELDS, _ENGINE_FIELDS
+
+        return ("engine" if group in _ENGINE_FIELDS else
+                "driveline" if group in _DRIVELINE_FIELDS else group)
+
+    def one_group(method, group_of):
+        # a documented value read with its record: its part and that group's records
+        @functools.wraps(method)
+        def call(self, *args, **kw):
+            group = group_of(*args, **kw)
+            if group is None:
+                _record(self, ALL)
+            else:
+                _record(self, field_of(group))
+                _record(self, PROVENANCE + group)
+            with _paused("parts"):
+                return method(self, *args, **kw)
+        return call
+
     Car.__getattribute__ = __getattribute__
+    Car.parameters = one_group(Car.__dict__["parameters"], lambda group=None: group)
+    Car.parameter = one_group(Car.__dict__["parameter"], lambda path: str(path).split(".")[0])
     # __post_init__ only checks the parts' types (and makes the chain, recorded when read)
     for name in ("__eq__", "__hash__", "with_values", "__post_init__"):
         setattr(Car, name, unrecorded(Car.__dict__[name]))
-    for name in ("digest", "__getstate__"):
-        setattr(Car, name, reads_all(Car.__dict__[name]))
+    def digest(method):
+        # of some parts: those; else every value
+        @functools.wraps(method)
+        def call(self, parts=None):
+            for part in ([ALL] if parts is None else parts):
+                _record(self, part)
+            with _paused("parts"):
+                return method(self, parts)
+        return call
+
+    Car.digest = digest(Car.__dict__["digest"])
+    Car.__getstate__ = reads_all(Car.__dict__["__getstate__"])
     Car.load = classmethod(unrecorded(files_unrecorded(Car.__dict__["load"].__func__)))
 
 

@@ -81,7 +81,7 @@ def values_digest(record) -> str | None:
     made (no record, a car made in code, a folder or variant gone): the page runs again."""
     from ..car import Car
     from ..car.car import _canonical
-    from ..car.reads import ALL
+    from ..car.reads import ALL, PROVENANCE
 
     if not isinstance(record, dict):
         return None
@@ -96,9 +96,15 @@ def values_digest(record) -> str | None:
             car = Car.load(folder, variant or None)
             h.update(f"{folder}\0{variant}\0".encode())
             for part in sorted(parts):
-                value = (car.digest() + _canonical(dict(car.provenance)) + repr(
-                    (car.name, car.is_paper_car))) if part == ALL else _canonical(
-                    getattr(car, part))
+                if part == ALL:
+                    value = car.digest() + _canonical(dict(car.provenance)) + repr(
+                        (car.name, car.is_paper_car))
+                elif part.startswith(PROVENANCE):
+                    group = part[len(PROVENANCE):] + "."
+                    value = _canonical({k: v for k, v in car.provenance.items()
+                                        if k.startswith(group)})
+                else:
+                    value = _canonical(getattr(car, part))
                 h.update(f"{part}\0{value}\0".encode())
         for f in record.get("files", []):
             h.update(f.encode() + b"\0")

@@ -2,13 +2,13 @@
 
 :func:`monte_carlo` is :func:`ridelib.studies.uncertainty.run` read from the store
 (:mod:`ridelib.store`) when an entry of the same inputs exists: the car's values
-(:meth:`~ridelib.car.Car.digest`) and name, the sampled space (every value's range, which
-lives in the car's provenance, not in its values), the operating point, the sample count, the
-seed, the damping option and the code. The summary, notebook 07's claims table and notebook
-12 read the same runs: ``make report`` samples each once, and a warm ``python -m ridelib
-summary`` samples nothing. The result is the same object either way (the arrays bit for bit:
-``tests/test_store.py``). :func:`runup` does the same for a gear's run-up (the summary, the
-run-up figure's frames and notebook 11 read one).
+(:meth:`~ridelib.car.Car.digest` of the parts the study reads: all but the seat's) and name, the
+sampled space (every value's range, which lives in the car's provenance, not in its values), the
+operating point, the sample count, the seed, the damping option and the code. The summary,
+notebook 07's claims table and notebook 12 read the same runs: ``make report`` samples each
+once, and a warm ``python -m ridelib summary`` samples nothing. The result is the same object
+either way (the arrays bit for bit: ``tests/test_store.py``). :func:`runup` does the same for a
+gear's run-up (the summary, the run-up figure's frames and notebook 11 read one).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ def _space_digest(space: uncertainty.Space) -> str:
 def entry_name(car: Car, op: OperatingPoint, n: int, seed: int, damping: str) -> str:
     """The store's name of the run of ``car`` at ``op`` (see the module docstring)."""
     space = uncertainty.parameter_space(car, damping)
-    return store.key(KIND, car.digest(), car.name, _space_digest(space),
+    return store.key(KIND, car.digest(uncertainty.READ_PARTS), car.name, _space_digest(space),
                      dataclasses.astuple(op), int(n),
                      int(seed), damping)
 
@@ -108,7 +108,8 @@ RUNUP_KIND = "runup"
 def runup(car: Car, op: OperatingPoint, gear: str) -> runup_study.RunUp:
     """:func:`ridelib.studies.runup.gear_runup` ``(car, op, gear)``, from the store when it
     holds it (named by the car's values and name, the point, the gear and the code)."""
-    name = store.key(RUNUP_KIND, car.digest(), car.name, dataclasses.astuple(op), str(gear))
+    name = store.key(RUNUP_KIND, car.digest(runup_study.READ_PARTS), car.name,
+                     dataclasses.astuple(op), str(gear))
 
     def encode(r):
         return ({"rpm": r.rpm, "orders": r.orders, "freq_hz": r.freq_hz, "Z": r.Z},

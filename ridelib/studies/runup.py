@@ -26,6 +26,7 @@ import numpy as np
 
 from .. import _checks, lumped
 from ..car import Car, OperatingPoint
+from ..car import car as car_module
 from ..engine import spec as engine_spec
 from ..models import driveline, vehicle
 from . import campbell
@@ -168,6 +169,11 @@ def vehicle_outputs(model, shaft=None) -> dict:
         OUTPUTS[1]: model.element_output(*shaft, label=OUTPUTS[1]),
         OUTPUTS[2]: model.motion_output(vehicle.BODY, "acceleration"),
     }
+
+
+#: The car's parts a run-up reads: all but the seat and its occupant (its outputs are the
+#: vehicle model's, tested); the store names a run by their values.
+READ_PARTS = tuple(p for p in car_module.PARTS if p not in car_module.SEAT_PARTS)
 
 
 def gear_runup(car: Car, op: OperatingPoint, gear: str) -> RunUp:

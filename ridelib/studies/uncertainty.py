@@ -70,11 +70,15 @@ from scipy.stats import qmc
 
 from .. import _checks, paper, spectra, units
 from ..car import DAMPING_OPTIONS, Car, OperatingPoint
+from ..car import car as car_module
 from ..models import driveline, engine_response, quarter_car, vehicle
 from ..standards import iso2631_1974
 from . import ride
 from .sampled_engine import EngineRoute, engine_route, moved_spectrum  # noqa: F401
 
+#: The car's parts a sample's outputs read: all but the seat and its occupant (tested); the
+#: store names a run by their values (:mod:`ridelib.reproduction.cached`).
+READ_PARTS = tuple(p for p in car_module.PARTS if p not in car_module.SEAT_PARTS)
 SAMPLES = 2000
 SEED = 14
 #: The second hypercube's stream (the engine's columns): ``[seed, ENGINE_STREAM]``.
