@@ -57,6 +57,7 @@ def test_the_reports_run_is_compared_while_current(tmp_path, monkeypatch):
     nbformat.write(stale, path)
     assert recheck.check(out, [path], kernel=kernel) == ([path], [])  # not the file it ran
     build_quiet(out, nb_dir, figures=[])
+    assert len(list((tmp_path / "store" / "executed").iterdir())) == 1   # the older run gone
     left, (found,) = recheck.check(out, [path], kernel=kernel)
     assert left == [] and found.startswith(
         "01_checked.ipynb: cell 2: stream:stdout: file ['checked 41\\n'] != run ['checked 42")

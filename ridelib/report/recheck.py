@@ -51,7 +51,8 @@ def executed_path(stem: str, input_hash: str) -> Path | None:
 
 def keep(nb, stem: str, input_hash: str) -> str | None:
     """Keep the report's run ``nb`` of notebook ``stem`` (its cells as in the file: the cell
-    the run added after the parameters cell taken out); return where, or None."""
+    the run added after the parameters cell taken out), in place of an older run of it;
+    return where, or None."""
     import nbformat
 
     from .._io import atomic_write_text
@@ -65,6 +66,9 @@ def keep(nb, stem: str, input_hash: str) -> str | None:
                   if INJECTED_TAG not in c.get("metadata", {}).get("tags", [])]
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(path, nbformat.writes(copy))
+    for old in path.parent.glob(f"{stem}-*.ipynb"):   # one run a notebook: the store stays small
+        if old != path:
+            old.unlink(missing_ok=True)
     return str(path)
 
 
