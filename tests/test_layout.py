@@ -24,7 +24,7 @@ RANKS = {
     # foundation
     "ridelib": 0, "ridelib._checks": 0, "ridelib._io": 0, "ridelib._memo": 0,
     "ridelib._lazy": 0, "ridelib.params": 0, "ridelib.units": 0, "ridelib.paper": 0,
-    "ridelib.store": 0,
+    "ridelib.store": 0, "ridelib._blas": 0,
     "ridelib._generated": 0,
     # toolkit: lumped models, signal tools, calibration, the standards (the same for every car)
     "ridelib.lumped": 10, "ridelib.spectra": 10, "ridelib.calibration": 10,

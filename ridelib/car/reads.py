@@ -123,67 +123,40 @@ def _install(Car) -> None:
             _record(self, "engine")
         return get(self, name)
 
-    def unrecorded(method):
-        @functools.wraps(method)
-        def call(*args, **kw):
-            with _paused("parts"):
-                return method(*args, **kw)
-        return call
-
-    def reads_all(method):
-        @functools.wraps(method)
-        def call(self, *args, **kw):
-            _record(self, ALL)
-            with _paused("parts"):
-                return method(self, *args, **kw)
-        return call
-
-    def files_unrecorded(method):
-        @functools.wraps(method)
-        def call(*args, **kw):
-            with _paused("files"):
-                return method(*args, **kw)
-        return call
-
     def field_of(group: str) -> str:
         from .car import _DRIVELINE_FIELDS, _ENGINE_FIELDS
 
         return ("engine" if group in _ENGINE_FIELDS else
                 "driveline" if group in _DRIVELINE_FIELDS else group)
 
-    def one_group(method, group_of):
-        # a documented value read with its record: its part and that group's records
+    def hooked(method, reads=None, pause=("parts",)):
+        # ``method`` recording the parts ``reads(self, ...)`` names, then run with the
+        # ``pause`` kinds of record off (what it reads inside is not the caller's read)
         @functools.wraps(method)
-        def call(self, *args, **kw):
-            group = group_of(*args, **kw)
-            if group is None:
-                _record(self, ALL)
-            else:
-                _record(self, field_of(group))
-                _record(self, PROVENANCE + group)
-            with _paused("parts"):
-                return method(self, *args, **kw)
+        def call(*args, **kw):
+            for part in (reads(*args, **kw) if reads else ()):
+                _record(args[0], part)
+            with contextlib.ExitStack() as stack:
+                for kind in pause:
+                    stack.enter_context(_paused(kind))
+                return method(*args, **kw)
         return call
+
+    def of_group(group):  # a documented value with its record: its part and its group's
+        return [ALL] if group is None else [field_of(group), PROVENANCE + group]
 
     Car.__getattribute__ = __getattribute__
-    Car.parameters = one_group(Car.__dict__["parameters"], lambda group=None: group)
-    Car.parameter = one_group(Car.__dict__["parameter"], lambda path: str(path).split(".")[0])
     # __post_init__ only checks the parts' types (and makes the chain, recorded when read)
     for name in ("__eq__", "__hash__", "with_values", "__post_init__"):
-        setattr(Car, name, unrecorded(Car.__dict__[name]))
-    def digest(method):
-        # of some parts: those; else every value
-        @functools.wraps(method)
-        def call(self, parts=None):
-            for part in ([ALL] if parts is None else parts):
-                _record(self, part)
-            with _paused("parts"):
-                return method(self, parts)
-        return call
-
-    Car.digest = digest(Car.__dict__["digest"])
-    Car.__getstate__ = reads_all(Car.__dict__["__getstate__"])
-    Car.load = classmethod(unrecorded(files_unrecorded(Car.__dict__["load"].__func__)))
+        setattr(Car, name, hooked(Car.__dict__[name]))
+    Car.parameters = hooked(Car.__dict__["parameters"],
+                            lambda self, group=None: of_group(group))
+    Car.parameter = hooked(Car.__dict__["parameter"],
+                           lambda self, path: of_group(str(path).split(".")[0]))
+    Car.digest = hooked(Car.__dict__["digest"],
+                        lambda self, parts=None: [ALL] if parts is None else parts)
+    Car.__getstate__ = hooked(Car.__dict__["__getstate__"], lambda self: [ALL])
+    Car.load = classmethod(hooked(Car.__dict__["load"].__func__, pause=("parts", "files")))
 
 
 def _audit(event: str, args) -> None:

@@ -16,7 +16,6 @@ mapped back to the physical DOFs (``H y + (D_0 + s D_1 + s^2 D_2) u``).
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import functools
 import weakref
@@ -24,7 +23,7 @@ import weakref
 import numpy as np
 import scipy.linalg as sla
 
-from .. import _checks, _memo
+from .. import _blas, _checks, _memo
 from . import outputs as _outputs
 
 
@@ -229,7 +228,7 @@ class FrequencyResponse:
                              f"got {out.dtype} {out.shape}"
                              + ("" if out.flags.c_contiguous else " (not contiguous)"))
         # Setting the BLAS threads costs ~10 us: not worth it for a few frequencies.
-        with _blas_threads(self.BLAS_THREADS if N >= 64 else None):
+        with _blas.threads(self.BLAS_THREADS if N >= 64 else None):
             self._fill(f, out.reshape(N, p * m))
         return out
 
@@ -275,25 +274,6 @@ def kept_frf(freq_hz, model, inputs: tuple, outputs: tuple, allow_rigid_body=Non
     FFT bins; only the load changes). ``allow_rigid_body=None`` takes it from the model.
     Read-only (shared)."""
     return _evaluator(model, inputs, outputs, allow_rigid_body)(freq_hz)
-
-
-_BLAS = {}
-
-
-def _blas_threads(n):
-    """Context limiting the BLAS to ``n`` threads (threadpoolctl), or doing nothing when
-    ``n`` is None or threadpoolctl is not installed. The controller is made once."""
-    if n is None:
-        return contextlib.nullcontext()
-    if "controller" not in _BLAS:
-        try:
-            from threadpoolctl import ThreadpoolController
-        except ImportError:
-            _BLAS["controller"] = None
-        else:
-            _BLAS["controller"] = ThreadpoolController()
-    ctl = _BLAS["controller"]
-    return contextlib.nullcontext() if ctl is None else ctl.limit(limits=n, user_api="blas")
 
 
 def _reachable(A: np.ndarray, B: np.ndarray) -> np.ndarray:

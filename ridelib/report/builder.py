@@ -17,6 +17,7 @@ from collections import deque
 from pathlib import Path
 from typing import NamedTuple
 
+from .. import _blas
 from . import cache, frames, index, pages, recheck, run
 
 #: Above this total size (bytes) the build warns: frames are too many or too large.
@@ -165,7 +166,7 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
     built = {}
     with run.Runner(parameters, jobs, record_reads=record_reads, env=kernel_env) as runner, \
             ThreadPoolExecutor(1, thread_name_prefix="ridelib-summary") as aside, \
-            _one_blas_thread(runner.workers > 1):
+            _blas.threads(1 if runner.workers > 1 else None):  # as in each kernel
         futures = {it.path.stem: runner.submit(it.label, it.path, expected[it.path.stem][1])
                    for it in order}
         watched = list(futures.values())
@@ -219,18 +220,6 @@ def _notebook_pages(nb_paths, tmp, state, known, drawing, parameters, jobs=None,
         for f in watched:
             f.result()  # the summary's failure, if it came after the last page
     return made, built
-
-
-def _one_blas_thread(on: bool):
-    """One BLAS thread in this process while kernels run on the other cores (as in each
-    kernel, :data:`ridelib.report.run.ONE_THREAD_ENV`)."""
-    import contextlib
-
-    if not on:
-        return contextlib.nullcontext()
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1, user_api="blas")
 
 
 def _expected(state, path: Path) -> tuple[float | None, str]:

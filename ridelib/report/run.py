@@ -94,7 +94,7 @@ def _with_reads_recorded(nb, folder) -> None:
 
 def _take_reads(nb) -> dict | None:
     """Remove the cells of :func:`_with_reads_recorded`; return the record the last printed."""
-    from ridelib.car import reads
+    from ..car import reads
 
     record = None
     for cell in nb.cells:

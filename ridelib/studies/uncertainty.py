@@ -59,7 +59,6 @@ the paper's second |G| peak (the wheel mode) is not among the outcomes (see
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import multiprocessing
 import os
@@ -68,7 +67,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 from scipy.stats import qmc
 
-from .. import _checks, paper, spectra, units
+from .. import _blas, _checks, paper, spectra, units
 from ..car import DAMPING_OPTIONS, Car, OperatingPoint
 from ..car import car as car_module
 from ..models import driveline, engine_response, quarter_car, vehicle
@@ -265,20 +264,11 @@ def evaluate(car: Car, op: OperatingPoint, route: EngineRoute, *, refine: str = 
     }
 
 
-def _blas_one_thread():
-    # one process per CPU: a second BLAS thread only waits for a descheduled one (on a busy
-    # 2-core machine small products took 10 x longer with two)
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:                                   # pragma: no cover
-        return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
-
-
 def _evaluate_rows(args) -> dict[str, np.ndarray]:
     """The outputs of rows of samples (a process pool's task: picklable arguments)."""
     car, op, route, space, rows = args
-    with _blas_one_thread():
+    # one process per CPU: one BLAS thread each (ridelib._blas)
+    with _blas.threads(1):
         out = [evaluate(car.with_values(space.row(r)), op, route) for r in rows]
     return {k: np.array([o[k] for o in out]) for k in out[0]}
 
